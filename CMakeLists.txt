@@ -1,0 +1,86 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Copyright (c) 2026 The ifs authors
+cmake_minimum_required(VERSION 3.16)
+project(ifs VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Intelligent Frame Selector: RGB-D odometry for shaky, motion-blurred recordings")
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(IFS_MASTER_PROJECT ON)
+else()
+  set(IFS_MASTER_PROJECT OFF)
+endif()
+
+option(IFS_BUILD_TESTS "Build the ifs tests" ${IFS_MASTER_PROJECT})
+option(IFS_BUILD_CLI "Build the ifs command-line tool" ${IFS_MASTER_PROJECT})
+option(IFS_BUILD_EXAMPLES "Build the examples" ${IFS_MASTER_PROJECT})
+option(IFS_BUILD_BENCHMARKS "Build the benchmarks" OFF)
+option(IFS_INSTALL "Generate the install target" ${IFS_MASTER_PROJECT})
+option(IFS_WITH_OPENCV "Build ifs::opencv (image I/O, folder sources, features)" ON)
+option(IFS_WITH_OPENNI2 "Build ifs::openni2 when OpenNI2 is found" ON)
+set(IFS_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the real RGB-D data sets the tests read (overridden at run time by IFS_DATA_DIR)")
+
+if(IFS_MASTER_PROJECT AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/IfsWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# ---- ifs::core: header only, Eigen only ---------------------------------------------------
+add_library(ifs_core INTERFACE)
+add_library(ifs::core ALIAS ifs_core)
+set_target_properties(ifs_core PROPERTIES EXPORT_NAME core)
+target_include_directories(ifs_core INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ifs_core INTERFACE Eigen3::Eigen)
+target_compile_features(ifs_core INTERFACE cxx_std_17)
+set(IFS_EXPORTED_TARGETS ifs_core)
+
+# ---- ifs::opencv ---------------------------------------------------------------------------
+if(IFS_WITH_OPENCV)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d flann video calib3d)
+  find_package(flann REQUIRED)
+  add_subdirectory(src/opencv)
+  list(APPEND IFS_EXPORTED_TARGETS ifs_opencv)
+endif()
+
+# ---- ifs::openni2 (optional) ------------------------------------------------------------
+set(IFS_HAVE_OPENNI2 OFF)
+if(IFS_WITH_OPENNI2)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(OPENNI2 QUIET IMPORTED_TARGET libopenni2)
+  endif()
+  if(OPENNI2_FOUND)
+    set(IFS_HAVE_OPENNI2 ON)
+    add_subdirectory(src/openni2)
+    list(APPEND IFS_EXPORTED_TARGETS ifs_openni2)
+  else()
+    message(STATUS "ifs: OpenNI2 not found, ifs::openni2 is not built")
+  endif()
+endif()
+
+if(IFS_BUILD_CLI AND IFS_WITH_OPENCV)
+  add_subdirectory(src/cli)
+endif()
+
+if(IFS_BUILD_EXAMPLES AND IFS_WITH_OPENCV)
+  add_subdirectory(examples)
+endif()
+
+if(IFS_BUILD_BENCHMARKS AND IFS_WITH_OPENCV)
+  add_subdirectory(bench)
+endif()
+
+if(IFS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(IFS_INSTALL)
+  include(cmake/IfsInstall.cmake)
+endif()

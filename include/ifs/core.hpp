@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Everything in ifs::core (Eigen only).
+#pragma once
+
+#include <ifs/core/camera.hpp>
+#include <ifs/core/decorators.hpp>
+#include <ifs/core/error.hpp>
+#include <ifs/core/frame.hpp>
+#include <ifs/core/frame_source.hpp>
+#include <ifs/core/image.hpp>
+#include <ifs/core/pose.hpp>
+#include <ifs/core/trajectory.hpp>
+#include <ifs/core/tum_io.hpp>

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+namespace ifs {
+
+/// Rigid transforms are named by the frames they map between: T_a_b maps points expressed
+/// in frame b into frame a (p_a = T_a_b * p_b). T_world_camera is a camera pose.
+using Pose = Eigen::Isometry3d;
+
+/// Builds a pose from a translation and a (not necessarily normalised) quaternion.
+inline Pose make_pose(const Eigen::Vector3d& t, const Eigen::Quaterniond& q) {
+  Pose T = Pose::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = t;
+  return T;
+}
+
+/// Rotation angle of a rotation matrix [rad], robust near 0 and pi.
+inline double rotation_angle_rad(const Eigen::Matrix3d& R) {
+  const double c = std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c);
+}
+
+/// Projects a near-rotation matrix onto SO(3) (nearest in Frobenius norm).
+inline Eigen::Matrix3d orthonormalize(const Eigen::Matrix3d& M) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+}  // namespace ifs

@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# ifs::opencv: everything that needs OpenCV (image I/O, folder sources, features, matching).
+# Sources are globbed so that each component adds its own files; CONFIGURE_DEPENDS re-globs.
+file(GLOB IFS_OPENCV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(ifs_opencv ${IFS_OPENCV_SOURCES})
+add_library(ifs::opencv ALIAS ifs_opencv)
+set_target_properties(ifs_opencv PROPERTIES EXPORT_NAME opencv OUTPUT_NAME ifs_opencv
+                      POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(ifs_opencv PUBLIC ifs_core PRIVATE ${OpenCV_LIBS} flann::flann_cpp)
+target_include_directories(ifs_opencv PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_features(ifs_opencv PUBLIC cxx_std_17)
+ifs_target_warnings(ifs_opencv)

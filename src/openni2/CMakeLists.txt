@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# ifs::openni2: ONI playback through OpenNI2, ONI writing, live recording.
+file(GLOB IFS_OPENNI2_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(ifs_openni2 ${IFS_OPENNI2_SOURCES})
+add_library(ifs::openni2 ALIAS ifs_openni2)
+set_target_properties(ifs_openni2 PROPERTIES EXPORT_NAME openni2 OUTPUT_NAME ifs_openni2
+                      POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(ifs_openni2 PUBLIC ifs_core PRIVATE PkgConfig::OPENNI2)
+if(IFS_WITH_OPENCV)
+  # JPEG decoding/encoding of ONI color streams.
+  target_link_libraries(ifs_openni2 PRIVATE ${OpenCV_LIBS})
+  target_include_directories(ifs_openni2 PRIVATE ${OpenCV_INCLUDE_DIRS})
+endif()
+target_compile_features(ifs_openni2 PUBLIC cxx_std_17)
+ifs_target_warnings(ifs_openni2)

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Uses ifs::core (and ifs::opencv when present) the way a SLAM front end would.
+#include <cmath>
+#include <sstream>
+
+#include <ifs/core.hpp>
+#ifdef CONSUMER_HAS_OPENCV
+#include <ifs/opencv/folder_sources.hpp>
+#endif
+
+int main() {
+  ifs::Trajectory traj;
+  traj.push_back(0.0, ifs::Pose::Identity());
+  traj.push_back(1.0, ifs::make_pose({1.0, 0.0, 0.0}, Eigen::Quaterniond::Identity()));
+  std::stringstream ss;
+  ifs::write_tum(ss, traj);
+  const ifs::Trajectory back = ifs::read_tum(ss, "memory");
+  if (back.size() != 2 || std::abs(back.path_length_m() - 1.0) > 1e-9) return 1;
+#ifdef CONSUMER_HAS_OPENCV
+  // Opening a folder that does not exist must throw a clear InputError.
+  try {
+    ifs::open_folder("/nonexistent/ifs-consumer", {});
+    return 1;
+  } catch (const ifs::InputError&) {
+  }
+#endif
+  return 0;
+}
