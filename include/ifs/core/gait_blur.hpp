@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Synthetic, deterministic motion blur that imitates a rescue dog's gait: the sensor rolls
+// from side to side with the stride, so the image is sharp at the roll's inflection points
+// (where the roll velocity is zero) and most blurred midway.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include <ifs/core/error.hpp>
+#include <ifs/core/frame_source.hpp>
+
+namespace ifs {
+
+struct GaitBlurSettings {
+  double frequency_hz = 1.0;  ///< roll oscillations per second (a trot: about one per stride)
+  double max_blur_px = 24.0;  ///< blur length midway between inflection points [px]
+  double direction_deg = 0.0; ///< blur direction in the image (0: horizontal)
+  double phase_rad = 0.0;     ///< gait phase at t = 0
+  double sharp_below_px = 1.0;///< blur shorter than this is not applied (a sharp frame)
+
+  /// Roll angle ~ sin(2 pi f t + phase); its rate, and so the blur length, ~ |cos(...)|.
+  double blur_px(double t_s) const {
+    constexpr double kTwoPi = 6.283185307179586;
+    return max_blur_px * std::abs(std::cos(kTwoPi * frequency_hz * t_s + phase_rad));
+  }
+};
+
+/// Blurs an interleaved 8-bit image along a direction with a box kernel of `length_px`
+/// (fractional lengths weight the two end taps). Pixels beyond the border are clamped.
+inline Image<std::uint8_t> directional_blur(ImageView<const std::uint8_t> in, double length_px, double direction_deg) {
+  Image<std::uint8_t> out(in.width, in.height, in.channels);
+  const int taps = std::max(1, int(std::ceil(length_px)));
+  const double dir = direction_deg * 3.14159265358979323846 / 180.0;
+  const double dx = std::cos(dir), dy = std::sin(dir);
+  const auto ntaps = static_cast<std::size_t>(taps);
+  std::vector<int> ox(ntaps), oy(ntaps);
+  std::vector<float> wt(ntaps, 1.0f);
+  for (int k = 0; k < taps; ++k) {
+    const double s = (k + 0.5) - taps / 2.0;  // taps centred on the pixel
+    ox[std::size_t(k)] = int(std::lround(s * dx));
+    oy[std::size_t(k)] = int(std::lround(s * dy));
+  }
+  const double frac = length_px - std::floor(length_px);
+  if (taps > 1 && frac > 1e-9) wt.front() = wt.back() = float(0.5 * (1.0 + frac));  // the ends share 1 + frac
+  float wsum = 0.0f;
+  for (float w : wt) wsum += w;
+  const int c = in.channels;
+  std::vector<float> acc(static_cast<std::size_t>(c));
+  for (int v = 0; v < in.height; ++v)
+    for (int u = 0; u < in.width; ++u) {
+      std::fill(acc.begin(), acc.end(), 0.0f);
+      for (int k = 0; k < taps; ++k) {
+        const int uu = std::clamp(u + ox[std::size_t(k)], 0, in.width - 1);
+        const int vv = std::clamp(v + oy[std::size_t(k)], 0, in.height - 1);
+        const std::uint8_t* p = in.row(vv) + std::ptrdiff_t(uu) * c;
+        for (int ch = 0; ch < c; ++ch) acc[std::size_t(ch)] += wt[std::size_t(k)] * p[ch];
+      }
+      std::uint8_t* q = &out(u, v);
+      for (int ch = 0; ch < c; ++ch) q[ch] = std::uint8_t(std::lround(std::clamp(acc[std::size_t(ch)] / wsum, 0.0f, 255.0f)));
+    }
+  return out;
+}
+
+/// Source decorator: applies gait blur to the color image of every frame (depth untouched),
+/// with the blur length given by the frame's timestamp. Deterministic.
+class GaitBlurSource : public SourceDecorator {
+ public:
+  GaitBlurSource(std::unique_ptr<FrameSource> inner, GaitBlurSettings s) : SourceDecorator(std::move(inner)), s_(s) {
+    if (!(s_.frequency_hz > 0.0) || !(s_.max_blur_px >= 0.0))
+      throw InvalidArgument("gait blur needs a positive frequency and a non-negative blur length");
+  }
+
+  const GaitBlurSettings& settings() const noexcept { return s_; }
+
+  std::optional<Frame> next() override {
+    std::optional<Frame> f = inner().next();
+    if (!f || f->color.empty()) return f;
+    const double len = s_.blur_px(f->timestamp_s);
+    if (len < s_.sharp_below_px) return f;
+    struct Keep {
+      std::shared_ptr<const void> original;
+      Image<std::uint8_t> color;
+    };
+    auto keep = std::make_shared<Keep>();
+    keep->original = f->storage;
+    keep->color = directional_blur(f->color, len, s_.direction_deg);
+    f->color = keep->color.view();
+    f->storage = std::move(keep);
+    return f;
+  }
+
+ private:
+  GaitBlurSettings s_;
+};
+
+}  // namespace ifs

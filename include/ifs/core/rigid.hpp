@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Closed-form rigid alignment of 3D-3D correspondences (Kabsch / Umeyama, without scale).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+
+#include <ifs/core/pose.hpp>
+
+namespace ifs {
+
+/// 3D-3D correspondences: origin[i] (in the origin camera frame) matches candidate[i].
+struct Correspondences {
+  std::vector<Eigen::Vector3d> origin;
+  std::vector<Eigen::Vector3d> candidate;
+  std::size_t size() const noexcept { return origin.size(); }
+};
+
+/// The rigid transform T_origin_candidate minimising sum ||origin_i - T * candidate_i||^2 over
+/// the selected indices (all when `indices` is null), by SVD of the cross-covariance
+/// (Umeyama 1991, Eqs. 38-41, scale fixed to 1). Reflection-safe: det(R) = +1 always.
+/// Returns nullopt for fewer than 3 points or a degenerate (collinear/coincident) set.
+inline std::optional<Pose> fit_rigid(const Correspondences& c, const std::vector<int>* indices = nullptr) {
+  const std::size_t n = indices ? indices->size() : c.size();
+  if (n < 3) return std::nullopt;
+  auto at = [&](std::size_t k) { return indices ? std::size_t((*indices)[k]) : k; };
+  Eigen::Vector3d mo = Eigen::Vector3d::Zero(), mc = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    mo += c.origin[at(k)];
+    mc += c.candidate[at(k)];
+  }
+  mo /= double(n);
+  mc /= double(n);
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // sum (candidate - mc)(origin - mo)^T
+  for (std::size_t k = 0; k < n; ++k) H += (c.candidate[at(k)] - mc) * (c.origin[at(k)] - mo).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d s = svd.singularValues();
+  // Rank < 2 (all points on a line or one point): the rotation about that line is free.
+  if (!(s(1) > 1e-12 * std::max(1.0, s(0)))) return std::nullopt;
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) D(2, 2) = -1.0;
+  Pose T = Pose::Identity();
+  T.linear() = svd.matrixV() * D * svd.matrixU().transpose();
+  T.translation() = mo - T.linear() * mc;
+  return T;
+}
+
+}  // namespace ifs

@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Frame selectors: which frame of the origin's window becomes the next keyframe.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <functional>
+#include <numeric>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <ifs/core/error.hpp>
+
+namespace ifs {
+
+/// What a selector knows of a frame in the window before registering it.
+struct WindowFrame {
+  std::size_t frame_index = 0;
+  double timestamp_s = 0.0;
+  double sharpness = 0.0;
+  std::size_t features = 0;
+};
+
+/// A registration of a window frame to the origin, as a selector sees it.
+struct Evaluation {
+  bool valid = false;
+  int inliers = 0;
+};
+
+/// The origin's window: the frames after the origin (position 0 is the next frame) and a
+/// lazy, memoised registration of each of them to the origin. Selectors register only the
+/// frames they need (IFS all of them, `consecutive` one).
+class Window {
+ public:
+  Window(std::size_t origin_frame_index, std::vector<WindowFrame> frames,
+         std::function<Evaluation(std::size_t)> register_position)
+      : origin_(origin_frame_index),
+        frames_(std::move(frames)),
+        evals_(frames_.size()),
+        register_(std::move(register_position)) {}
+
+  std::size_t origin_frame_index() const noexcept { return origin_; }
+  std::size_t size() const noexcept { return frames_.size(); }
+  bool empty() const noexcept { return frames_.empty(); }
+  const WindowFrame& frame(std::size_t pos) const { return frames_.at(pos); }
+  const std::vector<WindowFrame>& frames() const noexcept { return frames_; }
+
+  /// Registers position `pos` to the origin (once; later calls return the stored result).
+  const Evaluation& evaluate(std::size_t pos) {
+    auto& e = evals_.at(pos);
+    if (!e) e = register_(pos);
+    return *e;
+  }
+  bool evaluated(std::size_t pos) const { return evals_.at(pos).has_value(); }
+  /// The stored result; nullopt when the position was not registered.
+  const std::optional<Evaluation>& result(std::size_t pos) const { return evals_.at(pos); }
+
+ private:
+  std::size_t origin_;
+  std::vector<WindowFrame> frames_;
+  std::vector<std::optional<Evaluation>> evals_;
+  std::function<Evaluation(std::size_t)> register_;
+};
+
+/// A selector's decision.
+struct Selection {
+  enum class Rule {
+    kFurthestMaximum,  ///< IFS: the furthest local maximum above the threshold
+    kFallbackBest,     ///< IFS: none qualified, the best valid frame
+    kNext,             ///< consecutive / sharpness: the next (sharp) frame
+    kStride,           ///< stride: the k-th frame
+    kManual,           ///< manual: the next listed keyframe
+    kNone,             ///< nothing can be registered: a tracking break
+    kEnd,              ///< the selector wants no further keyframes (manual list exhausted)
+  };
+  std::optional<std::size_t> chosen;  ///< window position of the next origin
+  Rule rule = Rule::kNone;
+  double threshold = 0.0;                  ///< IFS dynamic threshold (inliers)
+  std::vector<std::size_t> local_maxima;   ///< IFS: positions of the histogram's local maxima
+};
+
+inline const char* rule_name(Selection::Rule r) {
+  switch (r) {
+    case Selection::Rule::kFurthestMaximum: return "furthest-maximum";
+    case Selection::Rule::kFallbackBest: return "fallback-best";
+    case Selection::Rule::kNext: return "next";
+    case Selection::Rule::kStride: return "stride";
+    case Selection::Rule::kManual: return "manual";
+    case Selection::Rule::kNone: return "break";
+    case Selection::Rule::kEnd: return "end";
+  }
+  return "?";
+}
+
+/// FrameSelector contract (a pipeline's Selector provides):
+///   Selection select(Window& w) const;                        // required
+///   bool ready(const Window& w, std::size_t window_size) const; // optional: enough frames buffered
+///                                                             //   to decide (default: w.size() >= window_size)
+///   std::string name() const;                                 // optional
+/// select() must only choose positions whose evaluate() is valid.
+
+/// The IFS rule on an inlier histogram (the paper, Section III.C):
+/// local maxima of the histogram; threshold = mean inlier count of the frames with more than
+/// four inliers; the chosen frame is the furthest local maximum whose count exceeds the
+/// threshold and whose registration is valid. When none qualifies, the valid frame with most
+/// inliers (the furthest among equals); when none is valid, nothing (a tracking break).
+///
+/// A position i is a local maximum when inliers[i] > 0, it is not below either neighbour and it
+/// is above at least one of them (the window's ends have one neighbour). On a plateau every
+/// member is a maximum, so "furthest" takes its far end.
+inline Selection ifs_rule(const std::vector<int>& inliers, const std::vector<bool>& valid) {
+  if (inliers.size() != valid.size()) throw InvalidArgument("ifs_rule: inliers and valid differ in size");
+  Selection s;
+  const std::size_t n = inliers.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = inliers[i];
+    if (c <= 0) continue;
+    const bool has_l = i > 0, has_r = i + 1 < n;
+    const int l = has_l ? inliers[i - 1] : -1, r = has_r ? inliers[i + 1] : -1;
+    if (c >= l && c >= r && (c > l || c > r)) s.local_maxima.push_back(i);
+  }
+  double sum = 0.0;
+  int count = 0;
+  for (int c : inliers)
+    if (c > 4) sum += c, ++count;
+  s.threshold = count ? sum / count : 0.0;
+  for (auto it = s.local_maxima.rbegin(); it != s.local_maxima.rend(); ++it)
+    if (valid[*it] && inliers[*it] > s.threshold) {
+      s.chosen = *it;
+      s.rule = Selection::Rule::kFurthestMaximum;
+      return s;
+    }
+  int best = -1;
+  for (std::size_t i = 0; i < n; ++i)
+    if (valid[i] && inliers[i] >= best) best = inliers[i], s.chosen = i;
+  s.rule = s.chosen ? Selection::Rule::kFallbackBest : Selection::Rule::kNone;
+  return s;
+}
+
+/// The Intelligent Frame Selector: registers every frame of the window to the origin and
+/// applies ifs_rule to the inlier histogram.
+struct IfsSelector {
+  std::string name() const { return "ifs"; }
+  Selection select(Window& w) const {
+    std::vector<int> inl(w.size());
+    std::vector<bool> ok(w.size());
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      const Evaluation& e = w.evaluate(i);
+      inl[i] = e.inliers;
+      ok[i] = e.valid;
+    }
+    return ifs_rule(inl, ok);
+  }
+};
+
+/// Every frame registered to the previous one (the paper's "without IFS").
+struct ConsecutiveSelector {
+  std::string name() const { return "consecutive"; }
+  bool ready(const Window& w, std::size_t) const { return w.size() >= 1; }
+  Selection select(Window& w) const {
+    Selection s;
+    if (!w.empty() && w.evaluate(0).valid) s.chosen = 0, s.rule = Selection::Rule::kNext;
+    return s;
+  }
+};
+
+/// Every k-th frame: the frame k after the origin (the last one near the end of the stream).
+struct StrideSelector {
+  std::size_t k = 5;
+  std::string name() const { return "stride"; }
+  bool ready(const Window& w, std::size_t) const { return w.size() >= k; }
+  Selection select(Window& w) const {
+    if (k == 0) throw InvalidArgument("stride selector: k must be at least 1");
+    Selection s;
+    if (w.empty()) return s;
+    const std::size_t p = std::min(k, w.size()) - 1;
+    if (w.evaluate(p).valid) s.chosen = p, s.rule = Selection::Rule::kStride;
+    return s;
+  }
+};
+
+/// The human-assisted process: keyframes from a list of frame indices.
+struct ManualSelector {
+  std::set<std::size_t> keyframes;  ///< frame indices (Frame::index)
+  std::string name() const { return "manual"; }
+
+  std::optional<std::size_t> next_listed(std::size_t origin) const {
+    auto it = keyframes.upper_bound(origin);
+    if (it == keyframes.end()) return std::nullopt;
+    return *it;
+  }
+  bool ready(const Window& w, std::size_t) const {
+    const auto next = next_listed(w.origin_frame_index());
+    return !next || (!w.empty() && w.frames().back().frame_index >= *next);
+  }
+  Selection select(Window& w) const {
+    Selection s;
+    const auto next = next_listed(w.origin_frame_index());
+    if (!next) {
+      s.rule = Selection::Rule::kEnd;
+      return s;
+    }
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      // A listed frame missing from the stream (say, dropped by --stride): take the first after it.
+      if (w.frame(i).frame_index < *next) continue;
+      if (w.evaluate(i).valid) s.chosen = i, s.rule = Selection::Rule::kManual;
+      return s;
+    }
+    return s;
+  }
+};
+
+/// The blur-only baseline: skip frames whose sharpness is below the window's level (the mean
+/// sharpness of the window times `level_factor`), take the nearest sharp frame that registers.
+struct SharpnessSelector {
+  double level_factor = 1.0;
+  std::string name() const { return "sharpness"; }
+  Selection select(Window& w) const {
+    Selection s;
+    if (w.empty()) return s;
+    double mean = 0.0;
+    for (const auto& f : w.frames()) mean += f.sharpness;
+    mean /= double(w.size());
+    s.threshold = mean * level_factor;
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (w.frame(i).sharpness >= s.threshold && w.evaluate(i).valid) {
+        s.chosen = i;
+        s.rule = Selection::Rule::kNext;
+        return s;
+      }
+    return s;
+  }
+};
+
+}  // namespace ifs

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <ifs/core/ransac.hpp>
+#include <ifs/core/rigid.hpp>
+
+namespace ifs {
+namespace {
+
+Pose known_transform() {
+  return make_pose({0.30, -0.12, 0.45}, Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized())));
+}
+
+// Candidate points in a 4 x 3 x 3 m box in front of the camera; origin = T * candidate.
+Correspondences synthetic(const Pose& T, int n, double outlier_fraction, double noise_m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(-2.0, 2.0), uz(0.5, 3.5);
+  std::normal_distribution<double> noise(0.0, noise_m);
+  Correspondences c;
+  const int outliers = int(std::lround(n * outlier_fraction));
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p(ux(rng), ux(rng) * 0.75, uz(rng));
+    c.candidate.push_back(p);
+    if (i < outliers)
+      c.origin.push_back(Eigen::Vector3d(ux(rng), ux(rng), uz(rng)));  // a wrong match
+    else
+      c.origin.push_back(T * p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  return c;
+}
+
+double rotation_error_deg(const Pose& a, const Pose& b) {
+  return rotation_angle_rad((a.linear().transpose() * b.linear()).eval()) * 180.0 / 3.14159265358979323846;
+}
+
+TEST(FitRigid, ExactRecoveryWithoutNoise) {
+  const Pose T = known_transform();
+  const Correspondences c = synthetic(T, 50, 0.0, 0.0, 1);
+  const auto fit = fit_rigid(c);
+  ASSERT_TRUE(fit);
+  EXPECT_TRUE(fit->isApprox(T, 1e-9));
+  EXPECT_NEAR(fit->linear().determinant(), 1.0, 1e-12);
+}
+
+TEST(FitRigid, ReflectionSafe) {
+  // A mirrored point set: the best proper rotation, never a reflection.
+  Correspondences c;
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
+                                  Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(-1, 0.5, 2)}) {
+    c.candidate.push_back(p);
+    c.origin.push_back(Eigen::Vector3d(-p.x(), p.y(), p.z()));
+  }
+  const auto fit = fit_rigid(c);
+  ASSERT_TRUE(fit);
+  EXPECT_NEAR(fit->linear().determinant(), 1.0, 1e-9);
+  EXPECT_TRUE((fit->linear().transpose() * fit->linear()).isIdentity(1e-9));
+}
+
+TEST(FitRigid, CollinearOrTooFewIsNoAnswer) {
+  Correspondences line;
+  for (int i = 0; i < 6; ++i) {
+    line.candidate.push_back(Eigen::Vector3d(i, 2 * i, 1));
+    line.origin.push_back(Eigen::Vector3d(i, 2 * i, 1));
+  }
+  EXPECT_FALSE(fit_rigid(line));
+  Correspondences two;
+  two.candidate = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 1)};
+  two.origin = two.candidate;
+  EXPECT_FALSE(fit_rigid(two));
+}
+
+TEST(Ransac, RecoversKnownTransformWithHalfOutliersAndNoise) {
+  const Pose T = known_transform();
+  const Correspondences c = synthetic(T, 400, 0.5, 0.005, 7);
+  RansacSvdEstimator est;
+  const RigidResult r = est.estimate(c);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_LT((r.T_origin_candidate.translation() - T.translation()).norm(), 0.005);
+  EXPECT_LT(rotation_error_deg(r.T_origin_candidate, T), 0.3);
+  // Every true inlier lies within 40 mm (noise sigma 5 mm), almost no outlier does.
+  EXPECT_GE(r.inliers, 198);
+  EXPECT_LE(r.inliers, 205);
+  EXPECT_LT(r.inlier_rmse_m, 0.012);
+  EXPECT_EQ(r.correspondences, 400);
+  for (int i : r.inlier_indices) EXPECT_LT((c.origin[i] - r.T_origin_candidate * c.candidate[i]).norm(), 0.04);
+}
+
+TEST(Ransac, DeterministicForAGivenSeed) {
+  const Correspondences c = synthetic(known_transform(), 300, 0.6, 0.01, 11);
+  RansacSvdEstimator a, b;
+  const RigidResult ra = a.estimate(c), rb = b.estimate(c), ra2 = a.estimate(c);
+  EXPECT_EQ(ra.inlier_indices, rb.inlier_indices);
+  EXPECT_EQ(ra.inlier_indices, ra2.inlier_indices);
+  EXPECT_TRUE(ra.T_origin_candidate.isApprox(rb.T_origin_candidate, 0.0));
+  EXPECT_EQ(ra.iterations, rb.iterations);
+}
+
+TEST(Ransac, MinimalSamplesOfThreeWork) {
+  const Pose T = known_transform();
+  RansacSettings s;
+  s.sample_size = 3;
+  const RigidResult r = RansacSvdEstimator(s).estimate(synthetic(T, 200, 0.4, 0.003, 3));
+  ASSERT_TRUE(r.valid);
+  EXPECT_LT((r.T_origin_candidate.translation() - T.translation()).norm(), 0.005);
+}
+
+TEST(Ransac, TooFewCorrespondencesIsInvalidNotAnException) {
+  const Correspondences c = synthetic(known_transform(), 8, 0.0, 0.0, 5);
+  const RigidResult r = RansacSvdEstimator().estimate(c);
+  EXPECT_FALSE(r.valid);
+  EXPECT_STREQ(r.failure, "too few correspondences");
+  EXPECT_FALSE(RansacSvdEstimator().estimate(Correspondences{}).valid);
+}
+
+TEST(Ransac, PureOutliersAreInvalid) {
+  const Correspondences c = synthetic(known_transform(), 200, 1.0, 0.0, 9);
+  const RigidResult r = RansacSvdEstimator().estimate(c);
+  EXPECT_FALSE(r.valid);
+  EXPECT_LT(r.inliers, 12);
+}
+
+TEST(Ransac, DegenerateCollinearDataIsRejected) {
+  // All matches on one line: no sample fixes the rotation about it.
+  Correspondences c;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d p(0.01 * i, 0.02 * i, 2.0);
+    c.candidate.push_back(p);
+    c.origin.push_back(p + Eigen::Vector3d(0.1, 0, 0));
+  }
+  const RigidResult r = RansacSvdEstimator().estimate(c);
+  EXPECT_FALSE(r.valid);
+  EXPECT_STREQ(r.failure, "no non-degenerate hypothesis");
+}
+
+TEST(Ransac, RejectsBadSettings) {
+  RansacSettings s;
+  s.sample_size = 2;
+  const Correspondences c = synthetic(known_transform(), 50, 0.0, 0.0, 5);
+  EXPECT_THROW(RansacSvdEstimator(s).estimate(c), InvalidArgument);
+  s = {};
+  s.inlier_threshold_m = 0.0;
+  EXPECT_THROW(RansacSvdEstimator(s).estimate(c), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace ifs
