@@ -1,7 +1,26 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // Frame sources for RGB-D data sets stored as image folders. Needs ifs::opencv; this header
-// itself includes no OpenCV header.
+// itself includes no OpenCV header (see cv_adaptors.hpp for the cv::Mat side).
+//
+// Common to all folder sources:
+//  - The folder is listed, and its lists, poses and intrinsics are read and checked, when the
+//    source is opened; a bad folder throws InputError from open_*. Each next() then decodes
+//    one color and one depth image (each once) and throws InputError naming the file for a
+//    missing, truncated (JPEG without its FF D9 end marker, PNG without IEND, short binary
+//    PNM) or undecodable image. After such an error the next call goes on with the next frame.
+//  - Frames own their pixels: the decoded cv::Mats are kept alive through Frame::storage (no
+//    pixel copy). Color is 8-bit BGR as OpenCV decodes it (Frame::color_order == kBGR); gray
+//    or BGRA color images are converted to BGR, 16-bit color images are an error.
+//  - Depth is raw 16-bit (Frame::depth.raw) with metres_per_unit = 1 / depth scale. 0 is
+//    invalid; 65535 (7-Scenes' invalid marker) is read as 0 too. A depth image that is not
+//    16-bit single-channel is an InputError naming it.
+//  - Color and depth images must have the same size, and every frame the size of the first
+//    (the data sets here are all 640x480; 7-Scenes' color and depth are not registered, but
+//    have the same size). Otherwise next() throws InputError naming the offending file.
+//  - Intrinsics with width/height 0 take the image size; intrinsics with a size that differs
+//    from the depth image are an InputError naming the depth image.
+//  - Frames come in increasing timestamp; Frame::index as documented per kind.
 #pragma once
 
 #include <memory>
@@ -15,31 +34,64 @@ namespace ifs {
 
 /// Options shared by the folder readers. Unset optionals take the data set's own value.
 struct FolderOptions {
-  std::optional<PinholeIntrinsics> intrinsics;  ///< overrides the intrinsics file / default
-  std::optional<double> fps;                    ///< frame rate for index-based timestamps (7-Scenes: 30)
-  std::optional<double> depth_scale;            ///< raw units per metre (TUM: 5000, Kinect mm: 1000)
-  std::string intrinsics_name;                  ///< "fr1", "fr2", "fr3" (TUM) or a file with fx fy cx cy
+  /// Overrides any intrinsics file or default. Width/height 0: take the image size.
+  std::optional<PinholeIntrinsics> intrinsics;
+  /// Frame rate for index-based timestamps (7-Scenes, pose lists; default 30 Hz). For TUM it
+  /// only sets the value fps() reports (default: measured from the timestamps).
+  std::optional<double> fps;
+  /// Raw depth units per metre (default: 7-Scenes and pose lists 1000 (mm), TUM 5000).
+  std::optional<double> depth_scale;
+  /// Used when `intrinsics` is unset: "fr1", "fr2", "fr3" (TUM) or a camera file (absolute
+  /// or relative to the folder) in any of the formats listed at open_pose_list.
+  std::string intrinsics_name;
 };
 
 /// 7-Scenes / 3DMatch folder: frame-NNNNNN.color.(jpg|png), frame-NNNNNN.depth.png (16-bit mm),
-/// frame-NNNNNN.pose.txt (4x4 T_world_camera, optional), camera-intrinsics.txt or intrinsics.K.txt
-/// (3x3 K). Frames in order of their number; timestamp = number / fps.
+/// frame-NNNNNN.pose.txt (4x4 T_world_camera, row-major ASCII, optional; the rotation part is
+/// re-orthonormalised). Frames in order of their number; Frame::index = the number and
+/// timestamp = number / fps, so gaps in the numbering keep real time. Ground truth holds the
+/// poses of the frames that have a pose file (null when none has). Intrinsics: the options,
+/// else camera-intrinsics.txt or intrinsics.K.txt (3x3 K), else the 7-Scenes default
+/// fx = fy = 585, cx = 320, cy = 240. kind() "7scenes".
+/// Throws InputError for a folder without frames, a color image without its depth image (or
+/// the reverse), two files for one frame, and a malformed pose or intrinsics file.
 std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const FolderOptions& options = {});
 
-/// TUM RGB-D folder: rgb.txt, depth.txt (optional groundtruth.txt), depth scale 5000; RGB and
-/// depth associated greedily one-to-one by smallest time difference below 0.02 s.
+/// TUM RGB-D folder: rgb.txt, depth.txt (see parse_tum_list in ifs/core/tum_lists.hpp),
+/// optional groundtruth.txt (TUM trajectory, read_tum), depth scale 5000. RGB and depth are
+/// associated exactly as TUM's associate.py does (associate_tum: pairs below 0.02 s, greedy
+/// one-to-one by difference, in rgb time order). Frame::index = position in that order,
+/// timestamp = the rgb timestamp. Intrinsics: the options, else intrinsics.json / camera.json /
+/// camera.yaml / intrinsics.txt in the folder, else the TUM defaults (tum_intrinsics) when the
+/// folder name contains freiburg1/2/3 (as rgbd_dataset_freiburg1_xyz does), else the generic
+/// Kinect v1 values fx = fy = 525, cx = 319.5, cy = 239.5. kind() "tum".
+/// Throws InputError for a missing or empty list, a malformed list line (file:line), a list
+/// naming a missing image (file:line), no pair within 0.02 s, or a malformed groundtruth.txt.
 std::unique_ptr<FrameSource> open_tum(const std::string& folder, const FolderOptions& options = {});
 
-/// A "pose list" folder (the slambook / ICL-NUIM layout): color/N.png, depth/N.(png|pgm),
-/// optional pose.txt ("tx ty tz qx qy qz qw" per frame, T_world_camera); intrinsics from the
-/// options or intrinsics.json / camera.json. 16-bit PGM is big-endian as the format says.
+/// A "pose list" folder (the slambook / ICL-NUIM layout): color/N.(png|jpg|ppm|...),
+/// depth/N.(png|pgm|tif), optional pose.txt ("tx ty tz qx qy qz qw" per line, T_world_camera,
+/// one line per frame in order of N; '#' comments). Frames in order of N; Frame::index = N,
+/// timestamp = N / fps. 16-bit PGM is big-endian as the format says (OpenCV's decoder swaps
+/// the bytes; a test checks it against the raw file). Depth scale: the option, else 1000 (mm)
+/// for every depth format (ICL-NUIM needs depth_scale = 5000). Intrinsics: the options, else
+/// intrinsics.json / camera.json / camera.yaml / intrinsics.txt in the folder, else the generic
+/// Kinect v1 values (525, 525, 319.5, 239.5). Camera files hold "fx fy cx cy", a 3x3 K, or
+/// JSON/YAML keys fx fy cx cy [width height], Open3D's "intrinsic_matrix" or ROS's
+/// "camera_matrix: data". A negative fy (ICL-NUIM's convention) is kept. kind() "pose-list".
+/// Throws InputError for missing color/ or depth/, an image without its partner, a pose.txt
+/// with a malformed line or another number of poses than frames.
 std::unique_ptr<FrameSource> open_pose_list(const std::string& folder, const FolderOptions& options = {});
 
-/// Recognises the folder kind by its contents and opens it. Throws InputError naming the
-/// folder when it does not exist or is of no known kind.
+/// Recognises the folder kind by its contents and opens it: frame-*.color.* files: 7-Scenes;
+/// rgb.txt and depth.txt: TUM; color/ and depth/ folders: pose list. Throws InputError naming
+/// the folder when it does not exist, is empty or is of no known kind.
 std::unique_ptr<FrameSource> open_folder(const std::string& folder, const FolderOptions& options = {});
 
-/// TUM's default intrinsics by name ("fr1", "fr2", "fr3"); nullopt for an unknown name.
+/// TUM's intrinsics by camera name ("fr1", "fr2", "fr3", or "freiburg1".."freiburg3"), for
+/// 640x480: fr1 517.3, 516.5, 318.6, 255.3; fr2 520.9, 521.0, 325.1, 249.7; fr3 535.4, 539.2,
+/// 320.1, 247.6. Distortion is left at zero (the images are used as they are, as most TUM
+/// evaluations do). nullopt for an unknown name.
 std::optional<PinholeIntrinsics> tum_intrinsics(const std::string& name);
 
 }  // namespace ifs

@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Checked image reading: the file is read once into memory, checked for truncation (OpenCV
+// decodes a truncated JPEG partially and says so only on stderr) and decoded once.
+#include <cstdio>
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <ifs/core/error.hpp>
+#include <ifs/opencv/cv_adaptors.hpp>
+
+namespace ifs {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<unsigned char> read_bytes(const std::string& path) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(path, "image file does not exist");
+  if (!fs::is_regular_file(st)) throw InputError(path, "image path is not a regular file");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw InputError(path, "cannot open image file");
+  std::vector<unsigned char> bytes;
+  const auto size = fs::file_size(path, ec);
+  if (!ec) bytes.reserve(std::size_t(size));
+  unsigned char buf[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) bytes.insert(bytes.end(), buf, buf + n);
+  if (std::ferror(f.get())) throw InputError(path, "cannot read image file");
+  if (bytes.empty()) throw InputError(path, "image file is empty");
+  return bytes;
+}
+
+bool is_padding(unsigned char c) { return c == 0x00 || c == 0xFF || c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+/// Size without trailing padding bytes some writers append after the end marker.
+std::size_t trimmed_size(const std::vector<unsigned char>& b, std::size_t keep_min) {
+  std::size_t n = b.size();
+  while (n > keep_min && is_padding(b[n - 1])) --n;
+  return n;
+}
+
+void check_jpeg(const std::vector<unsigned char>& b, const std::string& path) {
+  // The end marker is FF D9; trailing 0xFF padding would eat the FF, so look past it.
+  std::size_t n = b.size();
+  while (n > 2 && (b[n - 1] == 0x00 || b[n - 1] == ' ' || b[n - 1] == '\t' || b[n - 1] == '\r' || b[n - 1] == '\n'))
+    --n;
+  const bool eoi = n >= 4 && b[n - 2] == 0xFF && b[n - 1] == 0xD9;
+  if (!eoi) throw InputError(path, "truncated or corrupt JPEG: no end-of-image marker (FF D9) at the end of the file");
+}
+
+void check_png(const std::vector<unsigned char>& b, const std::string& path) {
+  static const unsigned char iend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  const std::size_t n = trimmed_size(b, 8);
+  // trimmed_size may have eaten the CRC's last byte only if it were padding; 0x82 is not.
+  bool ok = n >= 8 + 12;
+  for (std::size_t i = 0; ok && i < 8; ++i) ok = b[n - 8 + i] == iend[i];
+  if (!ok) throw InputError(path, "truncated or corrupt PNG: no IEND chunk at the end of the file");
+}
+
+/// Binary PNM (P5 gray, P6 color): the pixel bytes must all be there.
+void check_pnm(const std::vector<unsigned char>& b, const std::string& path) {
+  std::size_t i = 2;
+  long long v[3] = {0, 0, 0};
+  for (long long& x : v) {
+    for (;;) {  // whitespace and comments
+      while (i < b.size() && std::isspace(b[i])) ++i;
+      if (i < b.size() && b[i] == '#') {
+        while (i < b.size() && b[i] != '\n') ++i;
+        continue;
+      }
+      break;
+    }
+    if (i >= b.size() || !std::isdigit(b[i])) throw InputError(path, "corrupt PNM header");
+    while (i < b.size() && std::isdigit(b[i]) && x < (1LL << 40)) x = x * 10 + (b[i++] - '0');
+  }
+  if (i >= b.size() || !std::isspace(b[i]) || v[0] <= 0 || v[1] <= 0 || v[2] <= 0 || v[2] > 65535)
+    throw InputError(path, "corrupt PNM header");
+  ++i;  // the single whitespace byte before the pixels
+  const long long channels = b[1] == '6' ? 3 : 1;
+  const long long need = v[0] * v[1] * channels * (v[2] > 255 ? 2 : 1);
+  const long long have = static_cast<long long>(b.size() - i);
+  if (have < need)
+    throw InputError(path, "truncated PNM: " + std::to_string(have) + " bytes of pixel data, the header (" +
+                               std::to_string(v[0]) + "x" + std::to_string(v[1]) + ", maxval " +
+                               std::to_string(v[2]) + ") needs " + std::to_string(need));
+}
+
+void check_complete(const std::vector<unsigned char>& b, const std::string& path) {
+  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return check_jpeg(b, path);
+  static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (b.size() >= 8 && std::equal(png_sig, png_sig + 8, b.begin())) return check_png(b, path);
+  if (b.size() >= 3 && b[0] == 'P' && (b[1] == '5' || b[1] == '6') && std::isspace(b[2])) return check_pnm(b, path);
+  // Other formats (TIFF, BMP, ...): left to the decoder.
+}
+
+cv::Mat decode(const std::string& path) {
+  const std::vector<unsigned char> bytes = read_bytes(path);
+  check_complete(bytes, path);
+  cv::Mat m;
+  try {
+    m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(path, std::string("cannot decode image: ") + e.what());
+  }
+  if (m.empty()) throw InputError(path, "cannot decode image (corrupt or of an unsupported format)");
+  return m;
+}
+
+std::string describe(const cv::Mat& m) {
+  std::string d;
+  switch (m.depth()) {
+    case CV_8U: d = "8-bit"; break;
+    case CV_8S: d = "signed 8-bit"; break;
+    case CV_16U: d = "16-bit"; break;
+    case CV_16S: d = "signed 16-bit"; break;
+    case CV_32S: d = "32-bit integer"; break;
+    case CV_32F: d = "32-bit float"; break;
+    case CV_64F: d = "64-bit float"; break;
+    default: d = "unusual depth"; break;
+  }
+  return d + " " + std::to_string(m.channels()) + "-channel";
+}
+
+}  // namespace
+
+cv::Mat read_color_mat(const std::string& path) {
+  cv::Mat m = decode(path);
+  if (m.depth() != CV_8U)
+    throw InputError(path, "color image must be 8-bit, found " + describe(m) + " (a depth image?)");
+  switch (m.channels()) {
+    case 3: return m;
+    case 1: {
+      cv::Mat bgr;
+      cv::cvtColor(m, bgr, cv::COLOR_GRAY2BGR);
+      return bgr;
+    }
+    case 4: {
+      cv::Mat bgr;
+      cv::cvtColor(m, bgr, cv::COLOR_BGRA2BGR);
+      return bgr;
+    }
+    default: throw InputError(path, "color image must have 1, 3 or 4 channels, found " + describe(m));
+  }
+}
+
+cv::Mat read_depth_mat(const std::string& path) {
+  cv::Mat m = decode(path);
+  if (m.type() != CV_16UC1)
+    throw InputError(path, "depth image must be 16-bit single-channel, found " + describe(m));
+  return m;
+}
+
+}  // namespace ifs
