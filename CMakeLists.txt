@@ -17,6 +17,7 @@ option(IFS_BUILD_BENCHMARKS "Build the benchmarks" OFF)
 option(IFS_INSTALL "Generate the install target" ${IFS_MASTER_PROJECT})
 option(IFS_WITH_OPENCV "Build ifs::opencv (image I/O, folder sources, features)" ON)
 option(IFS_WITH_OPENNI2 "Build ifs::openni2 when OpenNI2 is found" ON)
+option(IFS_WITH_FLANN "Build ifs::flann (FLANN descriptor matcher)" ON)
 set(IFS_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real RGB-D data sets the tests read (overridden at run time by IFS_DATA_DIR)")
 
@@ -46,6 +47,13 @@ if(IFS_WITH_OPENCV)
   find_package(flann REQUIRED)
   add_subdirectory(src/opencv)
   list(APPEND IFS_EXPORTED_TARGETS ifs_opencv)
+endif()
+
+# ---- ifs::flann: FLANN descriptor matcher (LSH for binary, KD-tree for float) -------------
+if(IFS_WITH_FLANN)
+  find_package(flann REQUIRED)
+  add_subdirectory(src/flann)
+  list(APPEND IFS_EXPORTED_TARGETS ifs_flann)
 endif()
 
 # ---- ifs::openni2 (optional) ------------------------------------------------------------

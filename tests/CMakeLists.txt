@@ -39,6 +39,9 @@ endforeach()
 
 if(TARGET ifs_opencv)
   ifs_add_test_binary(ifs_opencv_tests opencv ifs::opencv ${OpenCV_LIBS})
+  if(TARGET ifs_opencv_tests AND TARGET ifs_flann)
+    target_link_libraries(ifs_opencv_tests PRIVATE ifs::flann)  # FLANN vs brute force on real features
+  endif()
 endif()
 if(TARGET ifs_openni2)
   ifs_add_test_binary(ifs_openni2_tests openni2 ifs::openni2 ifs::opencv PkgConfig::OPENNI2 ${OpenCV_LIBS})

@@ -10,3 +10,8 @@ target_link_libraries(ifs_opencv PUBLIC ifs_core PRIVATE ${OpenCV_LIBS} flann::f
 target_include_directories(ifs_opencv PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_features(ifs_opencv PUBLIC cxx_std_17)
 ifs_target_warnings(ifs_opencv)
+# SURF lives in opencv_contrib's xfeatures2d (non-free); use it only when this OpenCV has it.
+if(TARGET opencv_xfeatures2d)
+  target_link_libraries(ifs_opencv PRIVATE opencv_xfeatures2d)
+  target_compile_definitions(ifs_opencv PRIVATE IFS_HAVE_XFEATURES2D)
+endif()

@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Exact (brute-force) descriptor matching of an origin frame against a candidate frame:
+// Hamming distance for binary descriptors, L2 for float descriptors, Lowe's ratio test on the
+// two nearest candidates, optional mutual (cross) check and distance cap. Header only, std only.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <ifs/core/error.hpp>
+#include <ifs/core/features.hpp>
+
+namespace ifs {
+
+/// What makes a descriptor pair a match; shared by all matchers.
+struct MatcherSettings {
+  /// Lowe's ratio test: origin row i matches its nearest candidate row only when the nearest
+  /// distance is strictly below `ratio` times the second-nearest one. Must be > 0; a ratio
+  /// >= 1 turns the test off. With a single candidate row the test passes.
+  float ratio = 0.8f;
+  /// Also require the origin row to be the nearest origin row of its candidate row (ties:
+  /// lower index), so that every candidate row is matched at most once.
+  bool mutual = false;
+  /// Matches farther than this are dropped (Hamming bits, or L2 in descriptor units). >= 0.
+  float max_distance = std::numeric_limits<float>::infinity();
+};
+
+namespace detail {
+
+inline void check_matcher_settings(const MatcherSettings& s) {
+  if (!(s.ratio > 0.0f)) throw InvalidArgument("MatcherSettings: ratio must be > 0");
+  if (!(s.max_distance >= 0.0f)) throw InvalidArgument("MatcherSettings: max_distance must be >= 0");
+}
+
+/// Checks that two descriptor sets can be compared: same kind, same width, consistent sizes.
+inline void check_descriptor_pair(const Descriptors& a, const Descriptors& b) {
+  auto consistent = [](const Descriptors& d) {
+    if (d.rows < 0 || d.cols < 0) return false;
+    const std::size_t n = std::size_t(d.rows) * std::size_t(d.cols);
+    return d.kind == Descriptors::Kind::kBinary ? d.bytes.size() >= n : d.floats.size() >= n;
+  };
+  if (a.kind != b.kind)
+    throw InvalidArgument("descriptor matching: binary and float descriptors cannot be compared");
+  if (!consistent(a) || !consistent(b))
+    throw InvalidArgument("descriptor matching: descriptor storage smaller than rows x cols");
+  if (a.rows > 0 && b.rows > 0 && a.cols != b.cols)
+    throw InvalidArgument("descriptor matching: descriptor widths differ (" + std::to_string(a.cols) +
+                          " vs " + std::to_string(b.cols) + ")");
+}
+
+inline int popcount64(std::uint64_t x) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_popcountll(x);
+#else
+  x = x - ((x >> 1) & 0x5555555555555555ULL);
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  return int((x * 0x0101010101010101ULL) >> 56);
+#endif
+}
+
+/// Binary descriptors repacked as zero-padded 64-bit words, `words` per row.
+struct PackedBits {
+  std::vector<std::uint64_t> data;
+  int rows = 0;
+  int words = 0;
+  const std::uint64_t* row(int i) const noexcept { return data.data() + std::size_t(i) * words; }
+};
+
+inline PackedBits pack_bits(const Descriptors& d) {
+  PackedBits p;
+  p.rows = d.rows;
+  p.words = (d.cols + 7) / 8;
+  p.data.assign(std::size_t(p.rows) * std::size_t(p.words), 0);
+  for (int i = 0; i < d.rows; ++i)
+    if (d.cols > 0) std::memcpy(p.data.data() + std::size_t(i) * p.words, d.binary_row(i), std::size_t(d.cols));
+  return p;
+}
+
+/// Nearest and second-nearest candidate of one origin row, and (for the mutual check) the
+/// nearest origin row of every candidate row. Distances are Hamming bits or squared L2.
+struct Scan {
+  std::vector<float> best, second;  // per origin row
+  std::vector<int> best_index;      // per origin row; -1 when there is no candidate
+  std::vector<float> col_best;      // per candidate row
+  std::vector<int> col_best_index;  // per candidate row
+  void resize(int n_origin, int n_cand) {
+    const float inf = std::numeric_limits<float>::infinity();
+    best.assign(std::size_t(n_origin), inf);
+    second.assign(std::size_t(n_origin), inf);
+    best_index.assign(std::size_t(n_origin), -1);
+    col_best.assign(std::size_t(n_cand), inf);
+    col_best_index.assign(std::size_t(n_cand), -1);
+  }
+};
+
+// The binary scan with and without the POPCNT instruction: x86-64's baseline has none, and
+// the library call that replaces it is several times slower. Chosen once at run time.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__) && !defined(__POPCNT__)
+#define IFS_DETAIL_POPCNT_DISPATCH 1
+#define IFS_DETAIL_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define IFS_DETAIL_ALWAYS_INLINE inline
+#endif
+
+IFS_DETAIL_ALWAYS_INLINE void scan_binary_kernel(const PackedBits& a, const PackedBits& b, bool cols,
+                                                 Scan& s) noexcept {
+  const int w = a.words;
+  for (int i = 0; i < a.rows; ++i) {
+    const std::uint64_t* x = a.row(i);
+    int b1 = std::numeric_limits<int>::max(), b2 = b1, bi = -1;
+    for (int j = 0; j < b.rows; ++j) {
+      const std::uint64_t* y = b.row(j);
+      int d = 0;
+      if (w == 4) {  // ORB, the common case: unrolled
+        d = popcount64(x[0] ^ y[0]) + popcount64(x[1] ^ y[1]) + popcount64(x[2] ^ y[2]) +
+            popcount64(x[3] ^ y[3]);
+      } else {
+        for (int k = 0; k < w; ++k) d += popcount64(x[k] ^ y[k]);
+      }
+      if (d < b1) {
+        b2 = b1;
+        b1 = d;
+        bi = j;
+      } else if (d < b2) {
+        b2 = d;
+      }
+      if (cols && float(d) < s.col_best[std::size_t(j)]) {
+        s.col_best[std::size_t(j)] = float(d);
+        s.col_best_index[std::size_t(j)] = i;
+      }
+    }
+    s.best_index[std::size_t(i)] = bi;
+    if (bi >= 0) s.best[std::size_t(i)] = float(b1);
+    if (b2 != std::numeric_limits<int>::max()) s.second[std::size_t(i)] = float(b2);
+  }
+}
+
+inline void scan_binary_generic(const PackedBits& a, const PackedBits& b, bool cols, Scan& s) noexcept {
+  scan_binary_kernel(a, b, cols, s);
+}
+
+#ifdef IFS_DETAIL_POPCNT_DISPATCH
+__attribute__((target("popcnt"))) inline void scan_binary_popcnt(const PackedBits& a, const PackedBits& b,
+                                                                  bool cols, Scan& s) noexcept {
+  scan_binary_kernel(a, b, cols, s);
+}
+inline bool cpu_has_popcnt() noexcept {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("popcnt") != 0;
+  }();
+  return has;
+}
+#endif
+
+inline void scan_binary(const Descriptors& a, const Descriptors& b, bool cols, Scan& s) {
+  const PackedBits pa = pack_bits(a), pb = pack_bits(b);
+#ifdef IFS_DETAIL_POPCNT_DISPATCH
+  if (cpu_has_popcnt()) return scan_binary_popcnt(pa, pb, cols, s);
+#endif
+  scan_binary_generic(pa, pb, cols, s);
+}
+
+/// Squared L2 distance with independent partial sums (so that the compiler can vectorize it).
+inline float l2_squared(const float* x, const float* y, int n) noexcept {
+  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int k = 0;
+  for (; k + 8 <= n; k += 8)
+    for (int l = 0; l < 8; ++l) {
+      const float d = x[k + l] - y[k + l];
+      acc[l] += d * d;
+    }
+  float sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+  for (; k < n; ++k) {
+    const float d = x[k] - y[k];
+    sum += d * d;
+  }
+  return sum;
+}
+
+inline void scan_float(const Descriptors& a, const Descriptors& b, bool cols, Scan& s) noexcept {
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < a.rows; ++i) {
+    const float* x = a.float_row(i);
+    float b1 = inf, b2 = inf;
+    int bi = -1;
+    for (int j = 0; j < b.rows; ++j) {
+      const float d = l2_squared(x, b.float_row(j), a.cols);
+      if (d < b1 || bi < 0) {
+        b2 = b1;
+        b1 = d;
+        bi = j;
+      } else if (d < b2) {
+        b2 = d;
+      }
+      if (cols && (d < s.col_best[std::size_t(j)] || s.col_best_index[std::size_t(j)] < 0)) {
+        s.col_best[std::size_t(j)] = d;
+        s.col_best_index[std::size_t(j)] = i;
+      }
+    }
+    s.best_index[std::size_t(i)] = bi;
+    s.best[std::size_t(i)] = b1;
+    s.second[std::size_t(i)] = b2;
+  }
+}
+
+}  // namespace detail
+
+/// Lowe's ratio test on two distances: true when `best` < ratio * `second` (a ratio >= 1
+/// always passes; an infinite `second` passes).
+inline bool passes_ratio_test(float best, float second, float ratio) noexcept {
+  return ratio >= 1.0f || second == std::numeric_limits<float>::infinity() || best < ratio * second;
+}
+
+/// Exact matching by exhaustive search: every origin row against every candidate row.
+/// Binary descriptors: Hamming distance on 64-bit words (POPCNT where the CPU has it); float
+/// descriptors: L2 distance. For each origin row, the two nearest candidate rows (ties: lower
+/// index) decide the ratio test. Deterministic. Cost: origin rows x candidate rows distances.
+class BruteForceMatcher {
+ public:
+  MatcherSettings settings;
+
+  BruteForceMatcher() = default;
+  explicit BruteForceMatcher(MatcherSettings s) : settings(s) {}
+
+  /// Matches of origin rows to candidate rows, ordered by origin row (`Match::query`); each
+  /// origin row appears at most once. Throws InvalidArgument when one set is binary and the
+  /// other float, the widths differ, or the settings are out of their domain.
+  std::vector<Match> match(const FrameFeatures& origin, const FrameFeatures& candidate) const {
+    return match(origin.descriptors, candidate.descriptors);
+  }
+
+  /// The same on bare descriptor sets.
+  std::vector<Match> match(const Descriptors& origin, const Descriptors& candidate) const {
+    detail::check_matcher_settings(settings);
+    detail::check_descriptor_pair(origin, candidate);
+    std::vector<Match> out;
+    if (origin.rows == 0 || candidate.rows == 0) return out;
+    const bool binary = origin.kind == Descriptors::Kind::kBinary;
+    detail::Scan s;
+    s.resize(origin.rows, candidate.rows);
+    if (binary)
+      detail::scan_binary(origin, candidate, settings.mutual, s);
+    else
+      detail::scan_float(origin, candidate, settings.mutual, s);
+    // Squared L2 distances: compare squares with the squared ratio and cap.
+    const float ratio = binary || settings.ratio >= 1.0f ? settings.ratio : settings.ratio * settings.ratio;
+    const float cap = binary ? settings.max_distance : settings.max_distance * settings.max_distance;
+    out.reserve(std::size_t(origin.rows));
+    for (int i = 0; i < origin.rows; ++i) {
+      const int j = s.best_index[std::size_t(i)];
+      const float d = s.best[std::size_t(i)];
+      if (j < 0 || !(d <= cap)) continue;
+      if (!passes_ratio_test(d, s.second[std::size_t(i)], ratio)) continue;
+      if (settings.mutual && s.col_best_index[std::size_t(j)] != i) continue;
+      out.push_back({i, j, binary ? d : std::sqrt(d)});
+    }
+    return out;
+  }
+};
+
+}  // namespace ifs
+
+#undef IFS_DETAIL_ALWAYS_INLINE
+#undef IFS_DETAIL_POPCNT_DISPATCH

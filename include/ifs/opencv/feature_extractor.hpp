@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Keypoint detection and description for the pipeline: one call per frame gives the
+// FrameFeatures (keypoints with valid depth, descriptors, 3D points, sharpness) that the
+// pipeline keeps while the frame's window passes. Needs ifs::opencv; this header itself
+// includes no OpenCV header.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include <ifs/core/features.hpp>
+#include <ifs/core/frame.hpp>
+
+namespace ifs {
+
+/// The detector / descriptor. ORB, AKAZE and BRISK give binary descriptors (Hamming),
+/// SIFT and SURF float descriptors (L2).
+enum class FeatureType { kOrb, kSift, kAkaze, kBrisk, kSurf };
+
+/// "orb", "sift", "akaze", "brisk", "surf".
+const char* feature_type_name(FeatureType type) noexcept;
+
+/// The type named `name` (case-insensitive, as feature_type_name spells it).
+/// Throws InvalidArgument naming the accepted values for any other name.
+FeatureType parse_feature_type(std::string_view name);
+
+/// Whether this build can extract `type`. Always true except for SURF, which needs an
+/// OpenCV with the xfeatures2d module built with the non-free algorithms enabled.
+bool feature_type_available(FeatureType type) noexcept;
+
+/// How features are extracted. The defaults are OpenCV's own, except `max_features`.
+struct FeatureSettings {
+  FeatureType type = FeatureType::kOrb;
+  /// At most this many keypoints are detected (the strongest by detector response) before the
+  /// depth check; at most this many survive it. Must be > 0.
+  int max_features = 1000;
+  /// Keypoints whose depth (nearest depth pixel) lies outside [min_depth_m, max_depth_m], or is
+  /// invalid, are dropped. 0 < min_depth_m <= max_depth_m.
+  float min_depth_m = 0.1f;
+  float max_depth_m = 8.0f;
+  /// Fill FrameFeatures::sharpness (see image_sharpness); else it stays 0.
+  bool compute_sharpness = true;
+
+  // ORB (cv::ORB): pyramid scale factor (> 1), pyramid levels (>= 1), FAST threshold.
+  float orb_scale_factor = 1.2f;
+  int orb_levels = 8;
+  int orb_fast_threshold = 20;
+  // SIFT (cv::SIFT): contrast threshold (> 0) and edge threshold (> 0).
+  double sift_contrast_threshold = 0.04;
+  double sift_edge_threshold = 10.0;
+  // AKAZE (cv::AKAZE, MLDB binary descriptor): detector response threshold (> 0).
+  float akaze_threshold = 0.001f;
+  // BRISK (cv::BRISK): AGAST threshold (>= 0) and octaves (>= 0).
+  int brisk_threshold = 30;
+  int brisk_octaves = 3;
+  // SURF (cv::xfeatures2d::SURF, 64 floats): Hessian threshold (>= 0).
+  double surf_hessian_threshold = 100.0;
+};
+
+/// Extracts FrameFeatures from frames with one fixed FeatureSettings.
+///
+/// The color image (RGB or BGR as Frame::color_order says, or already one channel) is
+/// converted to gray, keypoints are detected and described, the strongest `max_features` kept,
+/// and each keypoint's depth looked up at the nearest depth pixel (coordinates scaled when the
+/// depth image is not the size of the color image). Keypoints with valid depth in range are
+/// back-projected with Frame::intrinsics (which describe the depth image) and kept, in
+/// detection order. The result is deterministic: the same frame gives the same features.
+///
+/// A frame without texture or without valid depth gives empty features (no exception). A frame
+/// without color, with a channel count other than 1 or 3, or with zero focal lengths is a bad
+/// argument (InvalidArgument). extract() may be called from several threads; calls on one
+/// extractor are serialized (use one extractor per thread for parallel extraction).
+class FeatureExtractor {
+ public:
+  /// Throws InvalidArgument for settings outside their domain (see FeatureSettings) and for
+  /// SURF when feature_type_available(FeatureType::kSurf) is false.
+  explicit FeatureExtractor(FeatureSettings settings = {});
+  ~FeatureExtractor();
+  FeatureExtractor(FeatureExtractor&&) noexcept;
+  FeatureExtractor& operator=(FeatureExtractor&&) noexcept;
+  FeatureExtractor(const FeatureExtractor&) = delete;
+  FeatureExtractor& operator=(const FeatureExtractor&) = delete;
+
+  /// The features of `frame`; frame_index and timestamp_s are copied from it.
+  FrameFeatures extract(const Frame& frame) const;
+
+  const FeatureSettings& settings() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Sharpness of the frame's color image: the variance of the Laplacian (3x3 kernel
+/// [0 1 0; 1 -4 1; 0 1 0]) of the gray image downsampled 2x by area averaging (which takes
+/// about a quarter of the time of the full-size image and is less sensitive to sensor
+/// noise). Gray levels 0..255; higher is sharper; 0 for a uniform image. Values are
+/// comparable between frames of the same size and camera only. Throws InvalidArgument as
+/// FeatureExtractor::extract does for a frame without usable color.
+double image_sharpness(const Frame& frame);
+
+}  // namespace ifs
