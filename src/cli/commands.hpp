@@ -13,5 +13,6 @@ namespace ifs::cli {
 void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_record_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 
 }  // namespace ifs::cli

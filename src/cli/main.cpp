@@ -16,6 +16,7 @@ using AddCommand = void (*)(CLI::App&);
 
 // The subcommands, in the order `ifs --help` lists them.
 constexpr AddCommand kCommands[] = {
+    ifs::cli::add_run_command,
     ifs::cli::add_info_command,
     ifs::cli::add_convert_command,
     ifs::cli::add_record_command,

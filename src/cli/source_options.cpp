@@ -15,6 +15,7 @@
 
 #include <ifs/core/decorators.hpp>
 #include <ifs/core/error.hpp>
+#include <ifs/core/gait_blur.hpp>
 #include <ifs/opencv/folder_sources.hpp>
 #ifdef IFS_HAVE_OPENNI2
 #include <ifs/openni2/oni.hpp>
@@ -46,6 +47,11 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
       ->group("Input");
   cmd.add_option("--depth-scale", o.depth_scale, "Raw depth units per metre (TUM: 5000, mm: 1000)")
       ->check(CLI::PositiveNumber)
+      ->group("Input");
+  cmd.add_option("--gait-blur", o.gait_blur,
+                 "Synthetic gait motion blur on color: sharp at the roll inflection points, most blurred "
+                 "midway. Without a value: 1 Hz, 24 px; or FREQ_HZ,MAX_BLUR_PX")
+      ->expected(0, 1)
       ->group("Input");
 }
 
@@ -115,6 +121,18 @@ std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceOp
     r.last = o.last.value_or(std::numeric_limits<std::size_t>::max());
     r.stride = o.stride;
     src = std::make_unique<RangeSource>(std::move(src), r);
+  }
+  if (o.gait_blur) {
+    GaitBlurSettings g;
+    if (!o.gait_blur->empty()) {
+      std::string t = *o.gait_blur;
+      for (char& c : t)
+        if (c == ',') c = ' ';
+      std::istringstream in(t);
+      if (!(in >> g.frequency_hz >> g.max_blur_px) || !(in >> std::ws).eof())
+        throw InvalidArgument("--gait-blur '" + *o.gait_blur + "': expected FREQ_HZ,MAX_BLUR_PX (e.g. 1,24)");
+    }
+    src = std::make_unique<GaitBlurSource>(std::move(src), g);
   }
   if (o.min_depth_m || o.max_depth_m) {
     src = std::make_unique<DepthRangeSource>(std::move(src), o.min_depth_m.value_or(0.0),

@@ -25,9 +25,10 @@ struct SourceOptions {
   std::optional<double> fps;
   std::string intrinsics;  ///< "fx,fy,cx,cy", a TUM name (fr1|fr2|fr3) or a file
   std::optional<double> depth_scale;
+  std::optional<std::string> gait_blur;  ///< set: apply gait blur; "" defaults or "FREQ_HZ,MAX_BLUR_PX"
 };
 
-/// Adds --first --last --stride --min-depth --max-depth --fps --intrinsics --depth-scale.
+/// Adds --first --last --stride --min-depth --max-depth --fps --intrinsics --depth-scale --gait-blur.
 void add_source_options(CLI::App& cmd, SourceOptions& o);
 
 /// Opens INPUT (an .oni file or a data-set folder, recognised by its contents) with the

@@ -1,0 +1,382 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// `ifs run INPUT --out DIR`: IFS visual odometry over a recording.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <ifs/core/alignment.hpp>
+#include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/core/error.hpp>
+#include <ifs/core/feature_store.hpp>
+#include <ifs/core/pipeline.hpp>
+#include <ifs/core/point_map.hpp>
+#include <ifs/core/selectors.hpp>
+#include <ifs/core/tum_io.hpp>
+#include <ifs/flann/flann_matcher.hpp>
+#include <ifs/opencv/feature_extractor.hpp>
+
+#include "commands.hpp"
+#include "source_options.hpp"
+
+namespace ifs::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunArgs {
+  std::string input;
+  std::string out_dir;
+  SourceOptions source;
+  std::string selector = "ifs";
+  std::size_t window = 30;
+  std::string features = "orb";
+  int max_features = 1000;
+  std::string matcher = "flann";
+  float ratio = 0.8f;
+  bool mutual = false;
+  double ransac_threshold_m = 0.04;
+  int ransac_iterations = 500;
+  int min_inliers = 12;
+  std::size_t selector_stride = 5;
+  std::string keyframes_file;
+  double sharpness_level = 1.0;
+  double voxel_m = 0.02;
+  bool no_map = false;
+  bool quiet = false;
+};
+
+/// Everything a run produced, written to the output folder at the end.
+struct RunRecord {
+  Trajectory trajectory;
+  std::vector<KeyframeEvent> keyframes;  // without pixels
+  std::vector<FrameRecord> frames;
+  std::vector<WindowRecord> windows;
+  std::vector<TrackingBreak> breaks;
+  StageTimes stages;
+  double decode_s = 0.0;
+  double total_s = 0.0;
+  std::size_t frames_read = 0;
+};
+
+std::set<std::size_t> read_keyframe_list(const std::string& path) {
+  if (path.empty()) throw InvalidArgument("--selector manual needs --keyframes FILE (frame indices)");
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open keyframe list");
+  std::set<std::size_t> out;
+  std::string line;
+  std::size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream ls(line);
+    long long v;
+    if (!(ls >> v) || v < 0 || !(ls >> std::ws).eof())
+      throw InputError(path, "expected one non-negative frame index per line, found '" + line + "'", lineno);
+    out.insert(std::size_t(v));
+  }
+  if (out.empty()) throw InputError(path, "keyframe list is empty");
+  return out;
+}
+
+template <class S>
+S make_selector(const RunArgs&) {
+  return S{};
+}
+template <>
+StrideSelector make_selector<StrideSelector>(const RunArgs& a) {
+  if (a.selector_stride == 0) throw InvalidArgument("--selector-stride must be at least 1");
+  return StrideSelector{a.selector_stride};
+}
+template <>
+ManualSelector make_selector<ManualSelector>(const RunArgs& a) {
+  return ManualSelector{read_keyframe_list(a.keyframes_file)};
+}
+template <>
+SharpnessSelector make_selector<SharpnessSelector>(const RunArgs& a) {
+  return SharpnessSelector{a.sharpness_level};
+}
+
+template <class Selector, class Matcher>
+void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord& rec, VoxelMap* map) {
+  FeatureSettings fs_settings;
+  fs_settings.type = parse_feature_type(a.features);
+  fs_settings.max_features = a.max_features;
+  RansacSettings rs;
+  rs.inlier_threshold_m = a.ransac_threshold_m;
+  rs.max_iterations = a.ransac_iterations;
+  rs.min_inliers = a.min_inliers;
+  PipelineSettings ps;
+  ps.window_size = a.window;
+  ps.keep_keyframe_pixels = map != nullptr;
+
+  Pipeline<PushOnly, WindowFeatureStore<FeatureExtractor>, Matcher, Selector> p(
+      PushOnly{}, WindowFeatureStore<FeatureExtractor>(FeatureExtractor(fs_settings)), std::move(matcher),
+      make_selector<Selector>(a), RansacSvdEstimator(rs), ps);
+
+  auto take = [&](StepOutput&& o) {
+    for (auto& k : o.keyframes) {
+      if (map) map->add(k.frame, k.T_world_camera);
+      rec.trajectory.push_back(k.frame.timestamp_s, k.T_world_camera);
+      k.frame = Frame{k.frame.index, k.frame.timestamp_s, {}, k.frame.color_order, {}, k.frame.intrinsics, nullptr};
+      rec.keyframes.push_back(std::move(k));
+    }
+    rec.frames.insert(rec.frames.end(), o.frames.begin(), o.frames.end());
+    rec.windows.insert(rec.windows.end(), o.windows.begin(), o.windows.end());
+    rec.breaks.insert(rec.breaks.end(), o.breaks.begin(), o.breaks.end());
+  };
+
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  Progress progress("odometry", src.size());
+  while (true) {
+    const auto t0 = Clock::now();
+    std::optional<Frame> f = src.next();
+    rec.decode_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!f) break;
+    take(p.push(std::move(*f)));
+    progress.update(++rec.frames_read);
+  }
+  take(p.finish());
+  progress.finish();
+  rec.total_s = std::chrono::duration<double>(Clock::now() - start).count();
+  rec.stages = p.times();
+}
+
+template <class Selector>
+void run_with_selector(FrameSource& src, const RunArgs& a, RunRecord& rec, VoxelMap* map) {
+  MatcherSettings ms;
+  ms.ratio = a.ratio;
+  ms.mutual = a.mutual;
+  if (a.matcher == "flann") {
+    FlannSettings f;
+    f.matching = ms;
+    run_pipeline<Selector>(src, FlannMatcher(f), a, rec, map);
+  } else if (a.matcher == "bf") {
+    BruteForceMatcher bf;
+    bf.settings = ms;
+    run_pipeline<Selector>(src, bf, a, rec, map);
+  } else {
+    throw InvalidArgument("--matcher '" + a.matcher + "': expected flann or bf");
+  }
+}
+
+using RunFn = void (*)(FrameSource&, const RunArgs&, RunRecord&, VoxelMap*);
+
+struct SelectorEntry {
+  const char* name;
+  RunFn run;
+};
+
+// The selectors `--selector` names: an explicit table.
+constexpr SelectorEntry kSelectors[] = {
+    {"ifs", run_with_selector<IfsSelector>},
+    {"consecutive", run_with_selector<ConsecutiveSelector>},
+    {"stride", run_with_selector<StrideSelector>},
+    {"manual", run_with_selector<ManualSelector>},
+    {"sharpness", run_with_selector<SharpnessSelector>},
+};
+
+void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& src, const VoxelMap* map) {
+  const fs::path dir(a.out_dir);
+  {
+    std::ofstream out(dir / "trajectory.tum");
+    out << "# ifs run: keyframe poses T_world_camera, selector " << a.selector << ", " << rec.trajectory.size()
+        << " keyframes, " << rec.breaks.size() + 1 << " segment(s)\n# timestamp tx ty tz qx qy qz qw\n";
+    write_tum(out, rec.trajectory);
+    if (!out) throw InputError((dir / "trajectory.tum").string(), "write failed");
+  }
+  {
+    std::ofstream out(dir / "keyframes.txt");
+    out << "# frame_index timestamp_s segment inliers_to_previous rmse_m\n";
+    for (const auto& k : rec.keyframes)
+      out << k.frame.index << ' ' << std::fixed << std::setprecision(6) << k.frame.timestamp_s << ' ' << k.segment
+          << ' ' << (k.segment_start ? 0 : k.registration.inliers) << ' ' << k.registration.inlier_rmse_m << '\n';
+  }
+  {
+    std::vector<FrameRecord> frames = rec.frames;
+    std::sort(frames.begin(), frames.end(),
+              [](const FrameRecord& x, const FrameRecord& y) { return x.frame_index < y.frame_index; });
+    std::ofstream out(dir / "frames.csv");
+    out << "index,timestamp,inliers,valid,selected,sharpness,features,segment\n";
+    for (const auto& f : frames)
+      out << f.frame_index << ',' << std::fixed << std::setprecision(6) << f.timestamp_s << ',' << f.inliers << ','
+          << int(f.valid) << ',' << int(f.selected) << ',' << std::setprecision(3) << f.sharpness << ','
+          << f.features << ',' << f.segment << '\n';
+  }
+  {
+    std::ofstream out(dir / "windows.csv");
+    out << "origin,threshold,chosen,rule,local_maxima,histogram\n";
+    for (const auto& w : rec.windows) {
+      out << w.origin_frame_index << ',' << std::fixed << std::setprecision(3) << w.selection.threshold << ','
+          << (w.chosen_frame_index ? std::to_string(*w.chosen_frame_index) : "") << ','
+          << rule_name(w.selection.rule) << ',';
+      for (std::size_t i = 0; i < w.selection.local_maxima.size(); ++i)
+        out << (i ? ";" : "") << w.frame_indices[w.selection.local_maxima[i]];
+      out << ',';
+      for (std::size_t i = 0; i < w.frame_indices.size(); ++i)
+        out << (i ? ";" : "") << w.frame_indices[i] << ':' << w.inliers[i];
+      out << '\n';
+    }
+  }
+  if (map) map->write_ply((dir / "map.ply").string());
+
+  // Segments: the frames each one spans (first to last keyframe).
+  std::map<int, std::pair<std::size_t, std::size_t>> seg_span;
+  std::map<int, std::size_t> seg_keyframes;
+  for (const auto& k : rec.keyframes) {
+    auto [it, fresh] = seg_span.try_emplace(k.segment, k.frame.index, k.frame.index);
+    if (!fresh) it->second.second = k.frame.index;
+    ++seg_keyframes[k.segment];
+  }
+  std::vector<std::size_t> order;  // frame indices as read, to count frames inside a span
+  for (const auto& f : rec.frames) order.push_back(f.frame_index);
+  std::sort(order.begin(), order.end());
+  auto frames_in = [&](std::size_t lo, std::size_t hi) {
+    return std::size_t(std::upper_bound(order.begin(), order.end(), hi) - std::lower_bound(order.begin(), order.end(), lo));
+  };
+  nlohmann::json segs = nlohmann::json::array();
+  std::size_t longest = 0;
+  for (const auto& [s, span] : seg_span) {
+    const std::size_t n = frames_in(span.first, span.second);
+    longest = std::max(longest, n);
+    segs.push_back({{"segment", s}, {"first_frame", span.first}, {"last_frame", span.second},
+                    {"keyframes", seg_keyframes[s]}, {"frames_spanned", n}});
+  }
+
+  nlohmann::json j;
+  j["input"] = a.input;
+  j["kind"] = src.kind();
+  j["parameters"] = {{"selector", a.selector},
+                     {"window", a.window},
+                     {"features", a.features},
+                     {"max_features", a.max_features},
+                     {"matcher", a.matcher},
+                     {"ratio", a.ratio},
+                     {"mutual", a.mutual},
+                     {"ransac_threshold_m", a.ransac_threshold_m},
+                     {"ransac_iterations", a.ransac_iterations},
+                     {"min_inliers", a.min_inliers},
+                     {"selector_stride", a.selector_stride},
+                     {"keyframes_file", a.keyframes_file},
+                     {"sharpness_level", a.sharpness_level},
+                     {"first", a.source.first},
+                     {"last", a.source.last ? nlohmann::json(*a.source.last) : nlohmann::json(nullptr)},
+                     {"stride", a.source.stride},
+                     {"gait_blur", a.source.gait_blur ? nlohmann::json(*a.source.gait_blur) : nlohmann::json(nullptr)},
+                     {"min_depth_m", a.source.min_depth_m ? nlohmann::json(*a.source.min_depth_m) : nlohmann::json(nullptr)},
+                     {"max_depth_m", a.source.max_depth_m ? nlohmann::json(*a.source.max_depth_m) : nlohmann::json(nullptr)},
+                     {"voxel_m", a.voxel_m}};
+  std::size_t registered = 0;
+  for (const auto& f : rec.frames) registered += f.segment >= 0 && f.selected;
+  j["counts"] = {{"frames", rec.frames_read},
+                 {"keyframes", rec.keyframes.size()},
+                 {"segments", seg_span.size()},
+                 {"tracking_breaks", rec.breaks.size()},
+                 {"registrations", rec.stages.registrations},
+                 {"windows", rec.windows.size()},
+                 {"map_points", map ? map->size() : 0}};
+  j["segments"] = segs;
+  j["longest_segment_fraction"] = rec.frames_read ? double(longest) / double(rec.frames_read) : 0.0;
+  nlohmann::json breaks = nlohmann::json::array();
+  for (const auto& b : rec.breaks) breaks.push_back({{"after_frame", b.after_frame_index}, {"new_segment", b.new_segment}});
+  j["breaks"] = breaks;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  j["times"] = {{"total_s", rec.total_s},
+                {"decode_s", rec.decode_s},
+                {"features_s", rec.stages.features_s},
+                {"matching_s", rec.stages.matching_s},
+                {"ransac_s", rec.stages.ransac_s},
+                {"selection_s", rec.stages.selection_s},
+                {"fps", rec.total_s > 0 ? double(rec.frames_read) / rec.total_s : 0.0},
+                {"peak_rss_mb", double(ru.ru_maxrss) / 1024.0}};
+  if (const Trajectory* gt = src.ground_truth(); gt && !gt->empty()) {
+    const AteResult ate = absolute_trajectory_error(*gt, rec.trajectory, 0.02);
+    if (ate.valid)
+      j["ate"] = {{"rmse_m", ate.translation.rmse},   {"mean_m", ate.translation.mean},
+                  {"median_m", ate.translation.median}, {"max_m", ate.translation.max},
+                  {"pairs", ate.translation.pairs},     {"alignment", "se3"}};
+    j["ground_truth_path_m"] = gt->path_length_m();
+  }
+  std::ofstream out(dir / "run.json");
+  out << j.dump(2) << '\n';
+  if (!out) throw InputError((dir / "run.json").string(), "write failed");
+
+  if (!a.quiet) {
+    std::printf("frames %zu, keyframes %zu, segments %zu, breaks %zu, %.1f fps\n", rec.frames_read,
+                rec.keyframes.size(), seg_span.size(), rec.breaks.size(),
+                rec.total_s > 0 ? double(rec.frames_read) / rec.total_s : 0.0);
+    if (j.contains("ate"))
+      std::printf("ATE RMSE %.4f m over %zu keyframes (ground truth path %.2f m)\n", double(j["ate"]["rmse_m"]),
+                  std::size_t(j["ate"]["pairs"]), double(j["ground_truth_path_m"]));
+    std::printf("wrote %s\n", a.out_dir.c_str());
+  }
+}
+
+void run_run(const RunArgs& a) {
+  const SelectorEntry* entry = nullptr;
+  for (const auto& e : kSelectors)
+    if (a.selector == e.name) entry = &e;
+  if (!entry) throw InvalidArgument("--selector '" + a.selector + "': expected ifs, consecutive, stride, manual or sharpness");
+  if (a.window == 0) throw InvalidArgument("--window must be at least 1");
+  std::unique_ptr<FrameSource> src = open_input(a.input, a.source);
+  std::error_code ec;
+  fs::create_directories(a.out_dir, ec);
+  if (ec || !fs::is_directory(a.out_dir)) throw InputError(a.out_dir, "cannot create output folder");
+  std::unique_ptr<VoxelMap> map;
+  if (!a.no_map) map = std::make_unique<VoxelMap>(a.voxel_m);
+  RunRecord rec;
+  entry->run(*src, a, rec, map.get());
+  write_outputs(a, rec, *src, map.get());
+  if (rec.keyframes.empty()) throw InputError(a.input, "no frame could start a trajectory (too few features with depth)");
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "Visual odometry with the Intelligent Frame Selector: trajectory, keyframes, map");
+  cmd->add_option("INPUT", a->input, "Data-set folder (7-Scenes, TUM, pose list) or .oni file")->required();
+  cmd->add_option("--out", a->out_dir, "Output folder (trajectory.tum, keyframes.txt, frames.csv, windows.csv, map.ply, run.json)")
+      ->required();
+  cmd->add_option("--selector", a->selector, "ifs | consecutive | stride | manual | sharpness")->capture_default_str();
+  cmd->add_option("--window", a->window, "Window N: frames after the origin it may be registered to")->capture_default_str();
+  cmd->add_option("--features", a->features, "orb | sift | akaze | brisk | surf (where OpenCV has it)")->capture_default_str();
+  cmd->add_option("--max-features", a->max_features, "Keypoints per frame")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--matcher", a->matcher, "flann (LSH / KD-tree) | bf (brute force)")->capture_default_str();
+  cmd->add_option("--ratio", a->ratio, "Lowe's ratio test")->capture_default_str();
+  cmd->add_flag("--mutual", a->mutual, "Keep only mutual nearest-neighbour matches");
+  cmd->add_option("--ransac-threshold", a->ransac_threshold_m, "RANSAC inlier distance [m] (published: 0.03-0.065)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--ransac-iterations", a->ransac_iterations, "RANSAC hypotheses at most")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--min-inliers", a->min_inliers, "Inliers for a valid registration")->capture_default_str();
+  cmd->add_option("--selector-stride", a->selector_stride, "k of --selector stride")->capture_default_str();
+  cmd->add_option("--keyframes", a->keyframes_file, "Frame indices for --selector manual, one per line");
+  cmd->add_option("--sharpness-level", a->sharpness_level, "Factor on the window's mean sharpness (--selector sharpness)")
+      ->capture_default_str();
+  cmd->add_option("--voxel", a->voxel_m, "Map voxel size [m]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-map", a->no_map, "Do not fuse map.ply");
+  cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
+  add_source_options(*cmd, a->source);
+  cmd->callback([a] { run_run(*a); });
+}
+
+}  // namespace ifs::cli

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// The pipeline on an exactly known synthetic world: a camera rolling like a dog's harness
+// along a corridor of landmark points, with "blurred" frames that keep few features.
+#include <cmath>
+#include <array>
+#include <map>
+#include <set>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <ifs/core/alignment.hpp>
+#include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/core/feature_store.hpp>
+#include <ifs/core/pipeline.hpp>
+
+namespace ifs {
+namespace {
+
+struct SyntheticWorld {
+  std::vector<Eigen::Vector3d> landmarks;
+  std::vector<std::array<std::uint8_t, 32>> codes;  // a unique descriptor per landmark
+  Trajectory truth;
+  std::vector<bool> blurred;
+
+  SyntheticWorld(int frames, int blur_period) {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> along(-1.0, 12.0), side(-1.5, 1.5), up(-1.0, 1.5);
+    for (int i = 0; i < 6000; ++i) {
+      // Two walls and a ceiling of a corridor along +x.
+      const int wall = i % 3;
+      const double x = along(rng);
+      landmarks.push_back(wall == 0 ? Eigen::Vector3d(x, -1.5, up(rng))
+                                    : wall == 1 ? Eigen::Vector3d(x, 1.5, up(rng)) : Eigen::Vector3d(x, side(rng), 1.5));
+      std::array<std::uint8_t, 32> c{};
+      for (auto& b : c) b = std::uint8_t(rng());
+      codes.push_back(c);
+    }
+    for (int k = 0; k < frames; ++k) {
+      const double t = k / 30.0;
+      const double roll = 0.25 * std::sin(2 * M_PI * 1.0 * t);
+      // Camera looks along +x (z forward), rolling about its optical axis.
+      Eigen::Matrix3d look;
+      look << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // columns: camera x, y, z in world
+      const Eigen::Matrix3d R = look * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      Pose T = Pose::Identity();
+      T.linear() = R;
+      T.translation() = Eigen::Vector3d(0.03 * k, 0.05 * std::sin(0.5 * t), 0.02 * std::sin(4 * M_PI * t));
+      truth.push_back(t, T);
+      blurred.push_back(blur_period > 0 && k % blur_period != 0 && k % blur_period != 1);
+    }
+  }
+};
+
+// An Extractor that "detects" the landmarks in front of the camera; blurred frames keep 1 in 20.
+struct SyntheticExtractor {
+  const SyntheticWorld* world = nullptr;
+  FrameFeatures extract(const Frame& f) const {
+    FrameFeatures out;
+    out.descriptors.kind = Descriptors::Kind::kBinary;
+    out.descriptors.cols = 32;
+    const Pose T_cw = world->truth[f.index].T_world_camera.inverse();
+    int kept = 0;
+    for (std::size_t i = 0; i < world->landmarks.size(); ++i) {
+      const Eigen::Vector3d p = T_cw * world->landmarks[i];
+      if (p.z() < 0.3 || p.z() > 4.0 || std::abs(p.x()) > 0.6 * p.z() || std::abs(p.y()) > 0.45 * p.z()) continue;
+      if (world->blurred[f.index] && (kept++ % 20) != 0) continue;
+      out.points.push_back(p);
+      out.keypoints.emplace_back(float(p.x() / p.z()), float(p.y() / p.z()));
+      out.descriptors.bytes.insert(out.descriptors.bytes.end(), world->codes[i].begin(), world->codes[i].end());
+    }
+    out.descriptors.rows = int(out.points.size());
+    out.sharpness = world->blurred[f.index] ? 1.0 : 10.0;
+    return out;
+  }
+};
+
+Frame bare_frame(std::size_t index, double t) {
+  Frame f;
+  f.index = index;
+  f.timestamp_s = t;
+  return f;
+}
+
+template <class Selector>
+using SynthPipeline = Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BruteForceMatcher, Selector>;
+
+template <class Selector>
+StepOutput run_synthetic(const SyntheticWorld& w, Selector sel, std::size_t window = 30, std::size_t* max_kept = nullptr,
+                         std::size_t* max_delay = nullptr) {
+  SynthPipeline<Selector> p;
+  p.store.extractor.world = &w;
+  p.selector = sel;
+  p.settings.window_size = window;
+  StepOutput all;
+  for (std::size_t k = 0; k < w.truth.size(); ++k) {
+    StepOutput o = p.push(bare_frame(k, w.truth[k].timestamp_s));
+    if (max_kept) *max_kept = std::max(*max_kept, p.store.size());
+    for (const auto& kf : o.keyframes)
+      if (max_delay) *max_delay = std::max(*max_delay, k - kf.frame.index);
+    all.append(std::move(o));
+  }
+  all.append(p.finish());
+  return all;
+}
+
+Trajectory keyframe_trajectory(const StepOutput& o) {
+  Trajectory t;
+  for (const auto& k : o.keyframes) t.push_back(k.frame.timestamp_s, k.T_world_camera);
+  return t;
+}
+
+// Ground truth relative to the first frame (the pipeline starts at identity).
+Trajectory truth_from_first(const SyntheticWorld& w) {
+  Trajectory t;
+  const Pose first_inv = w.truth[0].T_world_camera.inverse();
+  for (const auto& p : w.truth) t.push_back(p.timestamp_s, first_inv * p.T_world_camera);
+  return t;
+}
+
+TEST(Pipeline, IfsRecoversTheExactTrajectoryAndSkipsBlurredFrames) {
+  const SyntheticWorld w(300, 8);  // frames 8k and 8k+1 sharp, the other six blurred
+  std::size_t max_kept = 0, max_delay = 0;
+  const StepOutput o = run_synthetic(w, IfsSelector{}, 30, &max_kept, &max_delay);
+  EXPECT_TRUE(o.breaks.empty());
+  ASSERT_GT(o.keyframes.size(), 10u);
+  for (const auto& k : o.keyframes) EXPECT_FALSE(w.blurred[k.frame.index]) << "blurred frame " << k.frame.index << " chosen";
+  const Trajectory gt = truth_from_first(w);
+  for (const auto& k : o.keyframes) {
+    const Pose& T = gt[k.frame.index].T_world_camera;
+    EXPECT_LT((k.T_world_camera.translation() - T.translation()).norm(), 1e-6) << k.frame.index;
+  }
+  // Memory bounded by the window: at most the origin and N frames keep features.
+  EXPECT_LE(max_kept, 31u);
+  // Streaming: a keyframe comes out at most N frames after it was pushed.
+  EXPECT_LE(max_delay, 30u);
+  // Every frame leaves exactly one record.
+  EXPECT_EQ(o.frames.size(), 300u);
+  std::set<std::size_t> seen;
+  for (const auto& f : o.frames) EXPECT_TRUE(seen.insert(f.frame_index).second);
+}
+
+TEST(Pipeline, ConsecutiveBreaksOnBlurredFramesWhereIfsDoesNot) {
+  const SyntheticWorld w(300, 8);
+  const StepOutput ifs = run_synthetic(w, IfsSelector{});
+  const StepOutput cons = run_synthetic(w, ConsecutiveSelector{});
+  EXPECT_TRUE(ifs.breaks.empty());
+  EXPECT_GT(cons.breaks.size(), 5u);
+  // The windows IFS decided on record the paper's histogram and threshold.
+  ASSERT_FALSE(ifs.windows.empty());
+  const WindowRecord& first = ifs.windows.front();
+  EXPECT_EQ(first.frame_indices.size(), 30u);
+  EXPECT_GT(first.selection.threshold, 4.0);
+  ASSERT_TRUE(first.chosen_frame_index);
+  EXPECT_EQ(first.selection.rule, Selection::Rule::kFurthestMaximum);
+}
+
+TEST(Pipeline, WithoutBlurEverySelectorTracksExactly) {
+  const SyntheticWorld w(120, 0);
+  const Trajectory gt = truth_from_first(w);
+  auto check = [&](const StepOutput& o, const char* name) {
+    EXPECT_TRUE(o.breaks.empty()) << name;
+    const AteResult ate = absolute_trajectory_error(gt, keyframe_trajectory(o));
+    ASSERT_TRUE(ate.valid) << name;
+    EXPECT_LT(ate.translation.rmse, 1e-6) << name;
+  };
+  check(run_synthetic(w, IfsSelector{}), "ifs");
+  check(run_synthetic(w, ConsecutiveSelector{}), "consecutive");
+  check(run_synthetic(w, StrideSelector{4}), "stride");
+  check(run_synthetic(w, SharpnessSelector{}), "sharpness");
+  ManualSelector m;
+  for (std::size_t i = 0; i < 120; i += 10) m.keyframes.insert(i);
+  const StepOutput mo = run_synthetic(w, m);
+  check(mo, "manual");
+  std::vector<std::size_t> kf;
+  for (const auto& k : mo.keyframes) kf.push_back(k.frame.index);
+  EXPECT_EQ(kf, (std::vector<std::size_t>{0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110}));
+}
+
+TEST(Pipeline, AWindowLargerThanTheSequenceStillDecides) {
+  const SyntheticWorld w(12, 0);
+  const StepOutput o = run_synthetic(w, IfsSelector{}, 100);
+  ASSERT_GE(o.keyframes.size(), 2u);
+  EXPECT_EQ(o.keyframes.back().frame.index, 11u);  // the furthest frame registers in a clean world
+  EXPECT_EQ(o.frames.size(), 12u);
+}
+
+TEST(Pipeline, FramesWithoutFeaturesNeverStartOrClaimATrajectory) {
+  SyntheticWorld w(20, 0);
+  w.landmarks.clear();  // nothing to see
+  w.codes.clear();
+  const StepOutput o = run_synthetic(w, IfsSelector{});
+  EXPECT_TRUE(o.keyframes.empty());
+  EXPECT_EQ(o.frames.size(), 20u);
+  for (const auto& f : o.frames) {
+    EXPECT_FALSE(f.selected);
+    EXPECT_EQ(f.segment, -1);
+  }
+}
+
+TEST(Pipeline, IsDeterministic) {
+  const SyntheticWorld w(150, 8);
+  const StepOutput a = run_synthetic(w, IfsSelector{}), b = run_synthetic(w, IfsSelector{});
+  ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
+  for (std::size_t i = 0; i < a.keyframes.size(); ++i) {
+    EXPECT_EQ(a.keyframes[i].frame.index, b.keyframes[i].frame.index);
+    EXPECT_TRUE(a.keyframes[i].T_world_camera.isApprox(b.keyframes[i].T_world_camera, 0.0));
+  }
+}
+
+}  // namespace
+}  // namespace ifs
