@@ -10,6 +10,7 @@ if(IFS_WITH_OPENCV)
   # JPEG decoding/encoding of ONI color streams.
   target_link_libraries(ifs_openni2 PRIVATE ${OpenCV_LIBS})
   target_include_directories(ifs_openni2 PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(ifs_openni2 PRIVATE IFS_OPENNI2_WITH_OPENCV=1)
 endif()
 target_compile_features(ifs_openni2 PUBLIC cxx_std_17)
 ifs_target_warnings(ifs_openni2)

@@ -16,27 +16,51 @@
 namespace ifs {
 
 struct OniOptions {
-  std::optional<PinholeIntrinsics> intrinsics;  ///< default: from the depth stream's field of view
+  /// Default: from the depth stream's field of view (PinholeIntrinsics::from_fov; the principal
+  /// point is then the image centre, as an .oni file records no more). A width or height of 0
+  /// is filled in from the depth stream.
+  std::optional<PinholeIntrinsics> intrinsics;
+  /// How long a frame the recording declares may take to come before the file is called
+  /// truncated or corrupt [ms]. Only ever waited out on a damaged file.
+  int frame_timeout_ms = 3000;
 };
 
-/// Plays an .oni file back frame by frame through OpenNI2 (playback speed -1), pairing depth
-/// and color frames by timestamp; depth in millimetres (raw, 0.001 m per unit). The end of the
-/// stream comes from the recorded frame count. Throws InputError naming the file when it cannot
-/// be opened, has no depth stream or no frames, or is truncated.
+/// Plays an .oni file back frame by frame through OpenNI2 (playback speed -1, no repeat).
+/// One Frame per depth frame, in file order: depth in millimetres (raw, 0.001 m per unit;
+/// 0.0001 for a 100-um stream), paired with the color frame nearest in time (RGB, ColorOrder::kRGB;
+/// a color frame may serve two depth frames when color is sparser). A file without a color
+/// stream gives frames with an empty color image. Timestamps are OpenNI's microseconds in
+/// seconds; Frame::index counts depth frames from 0; size() is the recorded depth frame count,
+/// which also ends the stream (OpenNI2 gives no end-of-file event). The frames own their pixels.
+/// Throws InputError naming the file when it is missing, not an OpenNI recording, holds no
+/// frames or no depth stream, or is truncated; next() throws InputError for a frame that never
+/// arrives or cannot be decoded.
 std::unique_ptr<FrameSource> open_oni(const std::string& path, const OniOptions& options = {});
 
 struct OniWriteOptions {
-  bool compress_depth = true;   ///< OpenNI's 16zT codec, else uncompressed
-  int jpeg_quality = 95;        ///< color as JPEG; 0 writes uncompressed RGB888
+  bool compress_depth = true;   ///< OpenNI's lossless 16zT codec, else uncompressed
+  int jpeg_quality = 95;        ///< color as JPEG (1-100); 0 writes uncompressed RGB888
 };
 
-/// Writes every frame of `source` to an .oni file that OpenNI2 plays back. Returns the number
-/// of frames written. `progress(i, n)` is called after each frame when set.
+/// Writes every frame of `source` to an .oni file (the OpenNI container, version 1.0.1.0, with
+/// seek tables) that OpenNI2 plays back: a depth node in millimetres (raw depth of any scale and
+/// float metres are converted; beyond 65.535 m or invalid gives 0) and, when the frames have
+/// color, an image node (RGB888, JPEG-compressed unless jpeg_quality is 0). Resolution, frame
+/// rate (source.fps(), else from the timestamps), the field of view (from the first frame's
+/// intrinsics) and the timestamps (timestamp_s in whole microseconds) are recorded. The file is
+/// written next to `path` and renamed into place at the end, so a failure leaves no partial file.
+/// Returns the number of frames written. `progress(i, n)` is called after each frame when set
+/// (i frames written, n = source.size()). Throws std::runtime_error when the file cannot be
+/// written or the frames cannot be stored (no depth, sizes that change, frames larger than
+/// OpenNI2 plays), ifs::InvalidArgument for bad options; errors of the source pass through.
 std::size_t write_oni(FrameSource& source, const std::string& path, const OniWriteOptions& options = {},
                       const std::function<void(std::size_t, std::optional<std::size_t>)>& progress = {});
 
-/// Records `frame_count` frames (0: until `stop` returns true) from the first live OpenNI2
-/// device to an .oni file. Throws std::runtime_error with a clear message when no device is present.
+/// Records `frame_count` depth frames (0: until `stop` returns true; `stop` is also asked after
+/// each frame when frame_count > 0) from the first live OpenNI2 device to an .oni file with
+/// openni::Recorder (depth 16zT, color JPEG). Returns the number of depth frames recorded.
+/// Throws std::runtime_error with a clear message when no device is present ("no OpenNI2
+/// device found: ...") or it stops delivering frames.
 std::size_t record_oni(const std::string& path, std::size_t frame_count,
                        const std::function<bool()>& stop = {});
 
