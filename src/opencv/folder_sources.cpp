@@ -474,12 +474,16 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
     k = *o.intrinsics;
   } else if (auto named = named_intrinsics(o.intrinsics_name, dir)) {
     k = *named;
-  } else if (is_file(dir / "camera-intrinsics.txt")) {
-    k = read_k_matrix_file(join(dir, "camera-intrinsics.txt"));
-  } else if (is_file(dir / "intrinsics.K.txt")) {
-    k = read_k_matrix_file(join(dir, "intrinsics.K.txt"));
   } else {
-    k = make_k(585.0, 585.0, 320.0, 240.0);  // the 7-Scenes / KinectFusion depth camera default
+    // In the folder, or (3DMatch: scene/camera-intrinsics.txt, scene/seq-01/frame-*) above it.
+    const fs::path parent = dir.lexically_normal().filename().empty() ? dir.lexically_normal().parent_path().parent_path()
+                                                                       : dir.lexically_normal().parent_path();
+    std::string k_file;
+    for (const fs::path& d : {dir, parent})
+      for (const char* name : {"camera-intrinsics.txt", "intrinsics.K.txt"})
+        if (k_file.empty() && !d.empty() && is_file(d / name)) k_file = (d / name).string();
+    // Else the 7-Scenes / KinectFusion depth camera default.
+    k = k_file.empty() ? make_k(585.0, 585.0, 320.0, 240.0) : read_k_matrix_file(k_file);
   }
   return std::make_unique<ImageFolderSource>("7scenes", std::move(files), k, 1.0 / scale, fps, std::move(gt));
 }

@@ -30,11 +30,16 @@ std::vector<unsigned char> read_bytes(const std::string& path) {
   if (!fs::is_regular_file(st)) throw InputError(path, "image path is not a regular file");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw InputError(path, "cannot open image file");
+  // One read straight into the buffer when the size is known; then whatever is left.
   std::vector<unsigned char> bytes;
   const auto size = fs::file_size(path, ec);
-  if (!ec) bytes.reserve(std::size_t(size));
-  unsigned char buf[1 << 16];
   std::size_t n = 0;
+  if (!ec && size > 0) {
+    bytes.resize(std::size_t(size));
+    n = std::fread(bytes.data(), 1, bytes.size(), f.get());
+    bytes.resize(n);
+  }
+  unsigned char buf[4096];
   while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) bytes.insert(bytes.end(), buf, buf + n);
   if (std::ferror(f.get())) throw InputError(path, "cannot read image file");
   if (bytes.empty()) throw InputError(path, "image file is empty");

@@ -194,6 +194,29 @@ TEST(SevenScenes, IntrinsicsOptionOverridesTheFile) {
   EXPECT_EQ(f->intrinsics.width, 640);
 }
 
+TEST(SevenScenes, ThreeDMatchLayoutTakesTheSceneIntrinsics) {
+  // 3DMatch: scene/camera-intrinsics.txt, scene/seq-01/frame-*.color.png.
+  const fs::path scene = test::make_7scenes("lib-3dmatch", 1), seq = scene / "seq-01";
+  fs::create_directories(seq);
+  fs::rename(scene / test::frame_name(0, "depth.png"), seq / test::frame_name(0, "depth.png"));
+  fs::rename(scene / test::frame_name(0, "pose.txt"), seq / test::frame_name(0, "pose.txt"));
+  // A PNG color image, as 3DMatch has them.
+  ASSERT_TRUE(cv::imwrite((seq / "frame-000000.color.png").string(),
+                          cv::imread((scene / test::frame_name(0, "color.jpg")).string())));
+  fs::remove(scene / test::frame_name(0, "color.jpg"));
+  test::write_text(scene / "camera-intrinsics.txt", "583 0 320\n0 584 240\n0 0 1\n");
+  auto src = open_folder(seq.string());
+  EXPECT_EQ(src->kind(), "7scenes");
+  auto f = src->next();
+  ASSERT_TRUE(f);
+  EXPECT_DOUBLE_EQ(f->intrinsics.fx, 583.0);
+  EXPECT_DOUBLE_EQ(f->intrinsics.fy, 584.0);
+  EXPECT_EQ(f->color.width, 640);
+  // Without any intrinsics file: the documented 7-Scenes default.
+  fs::remove(scene / "camera-intrinsics.txt");
+  EXPECT_DOUBLE_EQ(open_folder(seq.string())->next()->intrinsics.fy, 585.0);
+}
+
 // Reads a 16-bit binary PGM's pixels as big-endian, independently of OpenCV.
 std::vector<std::uint16_t> pgm_big_endian(const fs::path& p, int& w, int& h) {
   const std::vector<char> b = test::read_bytes(p);

@@ -51,7 +51,8 @@ struct FolderOptions {
 /// re-orthonormalised). Frames in order of their number; Frame::index = the number and
 /// timestamp = number / fps, so gaps in the numbering keep real time. Ground truth holds the
 /// poses of the frames that have a pose file (null when none has). Intrinsics: the options,
-/// else camera-intrinsics.txt or intrinsics.K.txt (3x3 K), else the 7-Scenes default
+/// else camera-intrinsics.txt or intrinsics.K.txt (3x3 K) in the folder or in the folder
+/// above it (3DMatch keeps it per scene, the frames in seq-NN/), else the 7-Scenes default
 /// fx = fy = 585, cx = 320, cy = 240. kind() "7scenes".
 /// Throws InputError for a folder without frames, a color image without its depth image (or
 /// the reverse), two files for one frame, and a malformed pose or intrinsics file.
