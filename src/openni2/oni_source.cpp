@@ -74,8 +74,8 @@ void check_scan(const std::string& path, const OniScan& scan) {
   const OniScan::Node* depth = scan.first(oni_detail::kNodeDepth);
   const bool declared = depth && depth->declared_frames != kUnknownCount && depth->declared_frames > 0;
   if (scan.cut_off) {
-    const std::string where = "the record at byte " + std::to_string(scan.cut_off_at) +
-                              " runs past the end of the file (" + std::to_string(scan.file_size) + " bytes)";
+    const std::string where = "the record at byte " + std::to_string(scan.cut_off_at) + " runs past the end of the " +
+                              std::to_string(scan.file_size) + "-byte file";
     if (declared && depth->data_records < depth->declared_frames)
       throw InputError(path, "truncated: holds " + std::to_string(depth->data_records) + " of the " +
                                  std::to_string(depth->declared_frames) + " depth frames it declares (" +
@@ -123,6 +123,8 @@ class OniSource final : public FrameSource {
 
  private:
   [[noreturn]] void fail(const std::string& message) const { throw InputError(path_, message); }
+  void open(const OniOptions& options);
+  void close() noexcept;
   void fetch();
   void take_depth(const openni::VideoFrameRef& f);
   void take_color(const openni::VideoFrameRef& f);
@@ -144,6 +146,15 @@ class OniSource final : public FrameSource {
 
 OniSource::OniSource(std::string path, const OniOptions& options)
     : path_(std::move(path)), timeout_ms_(options.frame_timeout_ms > 0 ? options.frame_timeout_ms : 3000) {
+  try {
+    open(options);
+  } catch (...) {
+    close();
+    throw;
+  }
+}
+
+void OniSource::open(const OniOptions& options) {
   const OniScan scan = oni_detail::scan_oni(path_);
   check_scan(path_, scan);
   oni_detail::ensure_openni();
@@ -208,16 +219,19 @@ OniSource::OniSource(std::string path, const OniOptions& options)
     fail("OpenNI2 cannot start its color stream: " + oni_detail::openni_error());
 }
 
-OniSource::~OniSource() {
+OniSource::~OniSource() { close(); }
+
+void OniSource::close() noexcept {
   // OpenNI2's player thread reads on after the frame it last delivered (to the next frame
   // request, or round to the first frame at the end) and walks its stream list unlocked
   // between records: give it time to come to rest before its streams go away.
+  if (!device_.isValid()) return;
   if (color_.isValid()) color_.stop();
   if (depth_.isValid()) depth_.stop();
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   if (color_.isValid()) color_.destroy();
   if (depth_.isValid()) depth_.destroy();
-  if (device_.isValid()) device_.close();
+  device_.close();
 }
 
 std::string OniSource::progress() const {

@@ -163,7 +163,7 @@ TEST(OniSource, TruncatedRecordingIsReportedAsTruncated) {
   const std::string e = input_error([&] { open_oni(p.string()); });
   EXPECT_TRUE(contains(e, p.string())) << e;
   EXPECT_TRUE(contains(e, "truncated")) << e;
-  EXPECT_TRUE(contains(e, "of the 12 depth frames it declares")) << e;
+  EXPECT_TRUE(contains(e, "of the 12 depth frames it declares (the record at byte")) << e;
 }
 
 TEST(OniSource, TruncatedRecordingWithoutSeekTablesIsTruncatedToo) {
