@@ -109,7 +109,6 @@ PopcountFn best_popcount() noexcept {
 
 /// Hamming distance on rows of Byte whose length is a multiple of 8.
 struct HammingBytes {
-  typedef bool is_vector_space_distance;
   typedef Byte ElementType;
   typedef unsigned int ResultType;
   PopcountFn popcount = best_popcount();
@@ -318,8 +317,8 @@ std::unique_ptr<Index> make_index(const FrameFeatures& f, const FlannSettings& s
 void check_settings(const FlannSettings& s) {
   detail::check_matcher_settings(s.matching);
   if (s.lsh_tables < 1) throw InvalidArgument("FlannSettings: lsh_tables must be >= 1");
-  if (s.lsh_key_size < 1 || s.lsh_key_size > 32)
-    throw InvalidArgument("FlannSettings: lsh_key_size must be in [1, 32]");
+  if (s.lsh_key_size < 1 || s.lsh_key_size > 24)
+    throw InvalidArgument("FlannSettings: lsh_key_size must be in [1, 24]");
   if (s.lsh_multi_probe < 0 || s.lsh_multi_probe > 4)
     throw InvalidArgument("FlannSettings: lsh_multi_probe must be in [0, 4]");
   if (s.kd_trees < 1) throw InvalidArgument("FlannSettings: kd_trees must be >= 1");

@@ -16,12 +16,16 @@ namespace ifs {
 /// BruteForceMatcher.
 struct FlannSettings {
   MatcherSettings matching;
-  // LSH (binary descriptors): hash tables (>= 1), bits per hash key (1..32), multi-probe
-  // level (0: plain LSH; 1: also the buckets one bit away, 2: two bits away).
+  // LSH (binary descriptors): hash tables (>= 1), bits per hash key (1..24; each table keeps
+  // a bitset of 2^key bits), multi-probe level (0..4; 0: plain LSH, 1: also the buckets one
+  // bit away). The defaults (6, 12, 1) were measured on ORB-1000 of 7-Scenes: 97-98% of the
+  // matches agree with brute force, at about brute force's speed (see bench_features).
   int lsh_tables = 6;
   int lsh_key_size = 12;
   int lsh_multi_probe = 1;
   // KD-tree (float descriptors): randomized trees (>= 1) and leaves checked per query (>= 1).
+  // The defaults (1, 32) agree with brute force on 96-97% of SIFT-1000 matches, about 3x
+  // faster than brute force.
   int kd_trees = 1;
   int kd_checks = 32;
   /// Seed of the random choices of both indexes (LSH hash bits, KD-tree splits).
