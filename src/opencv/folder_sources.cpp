@@ -152,7 +152,8 @@ PinholeIntrinsics read_k_matrix_file(const std::string& path) {
 PinholeIntrinsics read_intrinsics_file(const std::string& path) {
   std::string text = read_text(path);
   for (char& c : text)
-    if (c == '{' || c == '}' || c == '[' || c == ']' || c == '"' || c == '\'' || c == ',' || c == ':' || c == '=')
+    if (c == '{' || c == '}' || c == '[' || c == ']' || c == '"' || c == '\'' || c == ',' || c == ':' ||
+        c == '=')
       c = ' ';
   std::vector<std::string> tok;
   {
@@ -210,17 +211,25 @@ PinholeIntrinsics read_intrinsics_file(const std::string& path) {
   if (!matrix.empty() && matrix.size() != 9) throw InputError(path, "the intrinsics matrix needs 9 numbers");
   PinholeIntrinsics k;
   if (!matrix.empty()) {
-    const auto at = [&](int r, int c) { return column_major ? matrix[std::size_t(c * 3 + r)] : matrix[std::size_t(r * 3 + c)]; };
+    const auto at = [&](int r, int c) {
+      return column_major ? matrix[std::size_t(c * 3 + r)] : matrix[std::size_t(r * 3 + c)];
+    };
     k = make_k(at(0, 0), at(1, 1), at(0, 2), at(1, 2));
   } else if (kv.count("fx") && kv.count("fy") && kv.count("cx") && kv.count("cy")) {
     k = make_k(kv["fx"], kv["fy"], kv["cx"], kv["cy"]);
   } else {
-    throw InputError(path, "no intrinsics found: expected fx fy cx cy, a 3x3 K, \"intrinsic_matrix\" or camera_matrix");
+    throw InputError(
+        path, "no intrinsics found: expected fx fy cx cy, a 3x3 K, \"intrinsic_matrix\" or camera_matrix");
   }
-  for (const char* w : {"width", "image_width"})
-    if (kv.count(w)) k.width = int(kv[w]);
-  for (const char* h : {"height", "image_height"})
-    if (kv.count(h)) k.height = int(kv[h]);
+  const auto image_size = [&](const char* key, int& out) {
+    if (!kv.count(key)) return;
+    const double v = kv[key];
+    if (!(v >= 0.0 && v <= 1e6 && v == std::floor(v)))
+      throw InputError(path, std::string(key) + " is not an image size");
+    out = int(v);
+  };
+  for (const char* w : {"width", "image_width"}) image_size(w, k.width);
+  for (const char* h : {"height", "image_height"}) image_size(h, k.height);
   check_k(k, path);
   return k;
 }
@@ -291,12 +300,13 @@ std::vector<Pose> read_pose_lines(const std::string& path) {
     if (first == std::string::npos || line[first] == '#') continue;
     const auto f = detail::split_fields(line);
     if (f.size() != 7)
-      throw InputError(path, "expected 7 fields 'tx ty tz qx qy qz qw', found " + std::to_string(f.size()), lineno);
+      throw InputError(path, "expected 7 fields 'tx ty tz qx qy qz qw', found " + std::to_string(f.size()),
+                       lineno);
     double v[7];
     for (int i = 0; i < 7; ++i)
       if (!detail::parse_double(f[std::size_t(i)], v[i]))
-        throw InputError(path, "field " + std::to_string(i + 1) + " is not a number: '" + f[std::size_t(i)] + "'",
-                         lineno);
+        throw InputError(
+            path, "field " + std::to_string(i + 1) + " is not a number: '" + f[std::size_t(i)] + "'", lineno);
     const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
     if (!(q.norm() > 1e-6)) throw InputError(path, "quaternion has zero norm", lineno);
     poses.push_back(make_pose({v[0], v[1], v[2]}, q));
@@ -328,7 +338,11 @@ class ImageFolderSource final : public FrameSource {
  public:
   ImageFolderSource(std::string kind, std::vector<FrameFiles> files, const PinholeIntrinsics& k,
                     double metres_per_unit, double fps, std::optional<Trajectory> gt)
-      : kind_(std::move(kind)), files_(std::move(files)), k_(k), mpu_(metres_per_unit), fps_(fps),
+      : kind_(std::move(kind)),
+        files_(std::move(files)),
+        k_(k),
+        mpu_(metres_per_unit),
+        fps_(fps),
         gt_(std::move(gt)) {}
 
   std::optional<Frame> next() override {
@@ -345,9 +359,9 @@ class ImageFolderSource final : public FrameSource {
                                     first_name_ + ") is " + size_text(first_w_, first_h_));
     }
     if (depth.cols != color.cols || depth.rows != color.rows)
-      throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) + " but its color image (" +
-                                    fs::path(f.color).filename().string() + ") is " +
-                                    size_text(color.cols, color.rows));
+      throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) +
+                                    " but its color image (" + fs::path(f.color).filename().string() +
+                                    ") is " + size_text(color.cols, color.rows));
     if ((k_.width > 0 || k_.height > 0) && (k_.width != depth.cols || k_.height != depth.rows))
       throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) +
                                     " but the intrinsics are for " + size_text(k_.width, k_.height));
@@ -393,15 +407,18 @@ bool has_7scenes_color(const std::vector<std::string>& names) {
 }
 
 /// Numbered images "N.ext" in a folder: number -> file name.
-std::map<std::size_t, std::string> numbered_images(const fs::path& dir, const std::vector<std::string>& exts) {
+std::map<std::size_t, std::string> numbered_images(const fs::path& dir,
+                                                   const std::vector<std::string>& exts) {
   std::map<std::size_t, std::string> out;
   for (const std::string& name : list_folder(dir.string())) {
     const fs::path p(name);
     const std::string ext = lower(p.extension().string());
     std::size_t n = 0;
-    if (std::find(exts.begin(), exts.end(), ext) == exts.end() || !parse_number(p.stem().string(), n)) continue;
+    if (std::find(exts.begin(), exts.end(), ext) == exts.end() || !parse_number(p.stem().string(), n))
+      continue;
     if (!out.emplace(n, name).second)
-      throw InputError(join(dir, name), "two images with number " + std::to_string(n) + " (also " + out[n] + ")");
+      throw InputError(join(dir, name),
+                       "two images with number " + std::to_string(n) + " (also " + out[n] + ")");
   }
   return out;
 }
@@ -442,7 +459,8 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
       slot = &e.pose;
     if (!slot) continue;
     if (!slot->empty())
-      throw InputError(join(dir, name), "frame " + std::to_string(n) + " has two " + what + " files (also " + *slot + ")");
+      throw InputError(join(dir, name),
+                       "frame " + std::to_string(n) + " has two " + what + " files (also " + *slot + ")");
     *slot = name;
     e.digits = digits;
   }
@@ -452,7 +470,8 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
   for (const auto& [n, e] : frames) {
     if (e.color.empty() && e.depth.empty()) continue;  // a pose without images
     if (e.color.empty())
-      throw InputError(join(dir, e.depth), "depth image has no color image frame-" + e.digits + ".color.jpg|png");
+      throw InputError(join(dir, e.depth),
+                       "depth image has no color image frame-" + e.digits + ".color.jpg|png");
     if (e.depth.empty())
       throw InputError(join(dir, "frame-" + e.digits + ".depth.png"),
                        "depth image does not exist (" + e.color + " has none)");
@@ -467,7 +486,8 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
     }
     files.push_back(std::move(f));
   }
-  if (files.empty()) throw InputError(folder, "no 7-Scenes frames (frame-NNNNNN.color.jpg|png) in the folder");
+  if (files.empty())
+    throw InputError(folder, "no 7-Scenes frames (frame-NNNNNN.color.jpg|png) in the folder");
 
   PinholeIntrinsics k;
   if (o.intrinsics) {
@@ -476,8 +496,9 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
     k = *named;
   } else {
     // In the folder, or (3DMatch: scene/camera-intrinsics.txt, scene/seq-01/frame-*) above it.
-    const fs::path parent = dir.lexically_normal().filename().empty() ? dir.lexically_normal().parent_path().parent_path()
-                                                                       : dir.lexically_normal().parent_path();
+    const fs::path parent = dir.lexically_normal().filename().empty()
+                                ? dir.lexically_normal().parent_path().parent_path()
+                                : dir.lexically_normal().parent_path();
     std::string k_file;
     for (const fs::path& d : {dir, parent})
       for (const char* name : {"camera-intrinsics.txt", "intrinsics.K.txt"})
@@ -551,8 +572,10 @@ std::unique_ptr<FrameSource> open_pose_list(const std::string& folder, const Fol
   const double fps = positive_option(o.fps, 30.0, "fps");
   const double scale = positive_option(o.depth_scale, 1000.0, "depth scale");
   const fs::path color_dir = dir / "color", depth_dir = dir / "depth";
-  if (!is_dir(color_dir)) throw InputError(color_dir.string(), "no such folder (a pose-list folder has color/ and depth/)");
-  if (!is_dir(depth_dir)) throw InputError(depth_dir.string(), "no such folder (a pose-list folder has color/ and depth/)");
+  if (!is_dir(color_dir))
+    throw InputError(color_dir.string(), "no such folder (a pose-list folder has color/ and depth/)");
+  if (!is_dir(depth_dir))
+    throw InputError(depth_dir.string(), "no such folder (a pose-list folder has color/ and depth/)");
   const auto colors = numbered_images(color_dir, {".png", ".jpg", ".jpeg", ".ppm", ".bmp", ".tif", ".tiff"});
   const auto depths = numbered_images(depth_dir, {".png", ".pgm", ".tif", ".tiff"});
   if (colors.empty()) throw InputError(color_dir.string(), "no numbered color images (N.png or N.jpg)");
@@ -570,7 +593,8 @@ std::unique_ptr<FrameSource> open_pose_list(const std::string& folder, const Fol
     files.push_back(std::move(f));
   }
   for (const auto& [n, name] : depths)
-    if (!colors.count(n)) throw InputError(join(depth_dir, name), "has no color image color/" + std::to_string(n) + ".png|jpg");
+    if (!colors.count(n))
+      throw InputError(join(depth_dir, name), "has no color image color/" + std::to_string(n) + ".png|jpg");
 
   std::optional<Trajectory> gt;
   const std::string pose_path = join(dir, "pose.txt");
@@ -593,7 +617,8 @@ std::unique_ptr<FrameSource> open_pose_list(const std::string& folder, const Fol
   } else {
     k = generic_kinect_intrinsics();
   }
-  return std::make_unique<ImageFolderSource>("pose-list", std::move(files), k, 1.0 / scale, fps, std::move(gt));
+  return std::make_unique<ImageFolderSource>("pose-list", std::move(files), k, 1.0 / scale, fps,
+                                             std::move(gt));
 }
 
 std::unique_ptr<FrameSource> open_folder(const std::string& folder, const FolderOptions& o) {
@@ -604,9 +629,10 @@ std::unique_ptr<FrameSource> open_folder(const std::string& folder, const Folder
   if (has_7scenes_color(names)) return open_7scenes(folder, o);
   if (is_file(dir / "rgb.txt") && is_file(dir / "depth.txt")) return open_tum(folder, o);
   if (is_dir(dir / "color") && is_dir(dir / "depth")) return open_pose_list(folder, o);
-  throw InputError(folder,
-                   "not a known data-set folder: expected frame-NNNNNN.color.jpg|png files (7-Scenes), rgb.txt and "
-                   "depth.txt (TUM) or color/ and depth/ folders (pose list)");
+  throw InputError(
+      folder,
+      "not a known data-set folder: expected frame-NNNNNN.color.jpg|png files (7-Scenes), rgb.txt and "
+      "depth.txt (TUM) or color/ and depth/ folders (pose list)");
 }
 
 }  // namespace ifs

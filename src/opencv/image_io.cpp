@@ -2,9 +2,9 @@
 // Copyright (c) 2026 The ifs authors
 // Checked image reading: the file is read once into memory, checked for truncation (OpenCV
 // decodes a truncated JPEG partially and says so only on stderr) and decoded once.
-#include <cstdio>
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -46,29 +46,27 @@ std::vector<unsigned char> read_bytes(const std::string& path) {
   return bytes;
 }
 
-bool is_padding(unsigned char c) { return c == 0x00 || c == 0xFF || c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
-
-/// Size without trailing padding bytes some writers append after the end marker.
-std::size_t trimmed_size(const std::vector<unsigned char>& b, std::size_t keep_min) {
+/// The size without the zero or whitespace padding some writers append after the end marker.
+std::size_t size_without_padding(const std::vector<unsigned char>& b) {
   std::size_t n = b.size();
-  while (n > keep_min && is_padding(b[n - 1])) --n;
+  while (n > 0 &&
+         (b[n - 1] == 0x00 || b[n - 1] == ' ' || b[n - 1] == '\t' || b[n - 1] == '\r' || b[n - 1] == '\n'))
+    --n;
   return n;
 }
 
 void check_jpeg(const std::vector<unsigned char>& b, const std::string& path) {
-  // The end marker is FF D9; trailing 0xFF padding would eat the FF, so look past it.
-  std::size_t n = b.size();
-  while (n > 2 && (b[n - 1] == 0x00 || b[n - 1] == ' ' || b[n - 1] == '\t' || b[n - 1] == '\r' || b[n - 1] == '\n'))
-    --n;
+  const std::size_t n = size_without_padding(b);
   const bool eoi = n >= 4 && b[n - 2] == 0xFF && b[n - 1] == 0xD9;
-  if (!eoi) throw InputError(path, "truncated or corrupt JPEG: no end-of-image marker (FF D9) at the end of the file");
+  if (!eoi)
+    throw InputError(path,
+                     "truncated or corrupt JPEG: no end-of-image marker (FF D9) at the end of the file");
 }
 
 void check_png(const std::vector<unsigned char>& b, const std::string& path) {
-  static const unsigned char iend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-  const std::size_t n = trimmed_size(b, 8);
-  // trimmed_size may have eaten the CRC's last byte only if it were padding; 0x82 is not.
-  bool ok = n >= 8 + 12;
+  static const unsigned char iend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};  // type and CRC
+  const std::size_t n = size_without_padding(b);
+  bool ok = n >= 8 + 12;  // signature, IEND chunk
   for (std::size_t i = 0; ok && i < 8; ++i) ok = b[n - 8 + i] == iend[i];
   if (!ok) throw InputError(path, "truncated or corrupt PNG: no IEND chunk at the end of the file");
 }
@@ -87,7 +85,10 @@ void check_pnm(const std::vector<unsigned char>& b, const std::string& path) {
       break;
     }
     if (i >= b.size() || !std::isdigit(b[i])) throw InputError(path, "corrupt PNM header");
-    while (i < b.size() && std::isdigit(b[i]) && x < (1LL << 40)) x = x * 10 + (b[i++] - '0');
+    while (i < b.size() && std::isdigit(b[i])) {
+      x = x * 10 + (b[i++] - '0');
+      if (x > (1LL << 24)) throw InputError(path, "corrupt PNM header (image too large)");
+    }
   }
   if (i >= b.size() || !std::isspace(b[i]) || v[0] <= 0 || v[1] <= 0 || v[2] <= 0 || v[2] > 65535)
     throw InputError(path, "corrupt PNM header");
@@ -105,7 +106,8 @@ void check_complete(const std::vector<unsigned char>& b, const std::string& path
   if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return check_jpeg(b, path);
   static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   if (b.size() >= 8 && std::equal(png_sig, png_sig + 8, b.begin())) return check_png(b, path);
-  if (b.size() >= 3 && b[0] == 'P' && (b[1] == '5' || b[1] == '6') && std::isspace(b[2])) return check_pnm(b, path);
+  if (b.size() >= 3 && b[0] == 'P' && (b[1] == '5' || b[1] == '6') && std::isspace(b[2]))
+    return check_pnm(b, path);
   // Other formats (TIFF, BMP, ...): left to the decoder.
 }
 
@@ -125,14 +127,30 @@ cv::Mat decode(const std::string& path) {
 std::string describe(const cv::Mat& m) {
   std::string d;
   switch (m.depth()) {
-    case CV_8U: d = "8-bit"; break;
-    case CV_8S: d = "signed 8-bit"; break;
-    case CV_16U: d = "16-bit"; break;
-    case CV_16S: d = "signed 16-bit"; break;
-    case CV_32S: d = "32-bit integer"; break;
-    case CV_32F: d = "32-bit float"; break;
-    case CV_64F: d = "64-bit float"; break;
-    default: d = "unusual depth"; break;
+    case CV_8U:
+      d = "8-bit";
+      break;
+    case CV_8S:
+      d = "signed 8-bit";
+      break;
+    case CV_16U:
+      d = "16-bit";
+      break;
+    case CV_16S:
+      d = "signed 16-bit";
+      break;
+    case CV_32S:
+      d = "32-bit integer";
+      break;
+    case CV_32F:
+      d = "32-bit float";
+      break;
+    case CV_64F:
+      d = "64-bit float";
+      break;
+    default:
+      d = "unusual depth";
+      break;
   }
   return d + " " + std::to_string(m.channels()) + "-channel";
 }
@@ -144,7 +162,8 @@ cv::Mat read_color_mat(const std::string& path) {
   if (m.depth() != CV_8U)
     throw InputError(path, "color image must be 8-bit, found " + describe(m) + " (a depth image?)");
   switch (m.channels()) {
-    case 3: return m;
+    case 3:
+      return m;
     case 1: {
       cv::Mat bgr;
       cv::cvtColor(m, bgr, cv::COLOR_GRAY2BGR);
@@ -155,7 +174,8 @@ cv::Mat read_color_mat(const std::string& path) {
       cv::cvtColor(m, bgr, cv::COLOR_BGRA2BGR);
       return bgr;
     }
-    default: throw InputError(path, "color image must have 1, 3 or 4 channels, found " + describe(m));
+    default:
+      throw InputError(path, "color image must have 1, 3 or 4 channels, found " + describe(m));
   }
 }
 

@@ -19,7 +19,8 @@ void expect_info_error(const fs::path& dir, const std::string& file_and_line, co
   const CliResult r = run_ifs("info " + extra_args + q(dir), 60);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   const std::string prefix = "ifs: error: " + file_and_line + ": ";
-  EXPECT_EQ(r.err.compare(0, prefix.size(), prefix), 0) << "stderr: " << r.err << "expected prefix: " << prefix;
+  EXPECT_EQ(r.err.compare(0, prefix.size(), prefix), 0)
+      << "stderr: " << r.err << "expected prefix: " << prefix;
   EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
   ASSERT_FALSE(r.err.empty());
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line (decoder noise?): " << r.err;

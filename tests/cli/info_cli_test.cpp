@@ -35,7 +35,8 @@ TEST(InfoCli, KinectFiveWideJson) {
 }
 
 TEST(InfoCli, IclNuimScale5000HasNoHoles) {
-  const CliResult r = run_ifs("info --depth-scale 5000 --intrinsics 481.2,-480,319.5,239.5 " + q(data("icl-nuim-5")), 60);
+  const CliResult r =
+      run_ifs("info --depth-scale 5000 --intrinsics 481.2,-480,319.5,239.5 " + q(data("icl-nuim-5")), 60);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(has(r.out, "frames:       5\n")) << r.out;
   EXPECT_TRUE(has(r.out, "100.0% valid")) << r.out;

@@ -119,7 +119,8 @@ TEST(FolderBadInput, NoRgbDepthPairWithinTolerance) {
 
 TEST(FolderBadInput, MalformedGroundTruthLine) {
   const fs::path dir = test::make_tum("lib-bad-tum-gt");
-  test::write_text(dir / "groundtruth.txt", "# timestamp tx ty tz qx qy qz qw\n1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 1\n");
+  test::write_text(dir / "groundtruth.txt",
+                   "# timestamp tx ty tz qx qy qz qw\n1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 1\n");
   expect_input_error(read_all(dir), dir / "groundtruth.txt", 3, "expected 8 fields");
 }
 
@@ -168,7 +169,8 @@ TEST(FolderBadInput, DepthOfWrongSize) {
   cv::Mat d = cv::imread(bad.string(), cv::IMREAD_UNCHANGED), small;
   cv::resize(d, small, cv::Size(320, 240), 0, 0, cv::INTER_NEAREST);
   ASSERT_TRUE(cv::imwrite(bad.string(), small));
-  expect_input_error(read_all(dir), bad, 0, "depth image is 320x240 but its color image (frame-000001.color.jpg) is 640x480");
+  expect_input_error(read_all(dir), bad, 0,
+                     "depth image is 320x240 but its color image (frame-000001.color.jpg) is 640x480");
 }
 
 TEST(FolderBadInput, DepthOfWrongType) {
@@ -236,7 +238,8 @@ TEST(FolderBadInput, MalformedPoseLine) {
     std::ifstream in(dir / "pose.txt");
     std::string line;
     int i = 0;
-    while (std::getline(in, line)) text += (++i == 2 ? std::string("-0.50237 -0.0661803 0.322012 oops 0 0 1") : line) + "\n";
+    while (std::getline(in, line))
+      text += (++i == 2 ? std::string("-0.50237 -0.0661803 0.322012 oops 0 0 1") : line) + "\n";
   }
   test::write_text(dir / "pose.txt", text);
   expect_input_error(read_all(dir), dir / "pose.txt", 2, "field 4 is not a number: 'oops'");

@@ -332,15 +332,17 @@ TEST(PoseList, IntrinsicsFilesInTheFolder) {
   test::write_text(dir / "intrinsics.json", "{\"fx\": 518.0, \"fy\": 519.0, \"cx\": 325.5, \"cy\": 253.5}\n");
   EXPECT_DOUBLE_EQ(open_pose_list(dir.string())->next()->intrinsics.fy, 519.0);
   fs::remove(dir / "intrinsics.json");
-  test::write_text(dir / "camera.yaml",
-                   "# ROS calibration\nimage_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
-                   "  data: [518.0, 0, 325.5, 0, 519.0, 253.5, 0, 0, 1]\n");
+  test::write_text(
+      dir / "camera.yaml",
+      "# ROS calibration\nimage_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+      "  data: [518.0, 0, 325.5, 0, 519.0, 253.5, 0, 0, 1]\n");
   auto f = open_pose_list(dir.string())->next();
   EXPECT_DOUBLE_EQ(f->intrinsics.fx, 518.0);
   EXPECT_DOUBLE_EQ(f->intrinsics.cy, 253.5);
   EXPECT_EQ(f->intrinsics.width, 640);
   fs::remove(dir / "camera.yaml");
-  test::copy_into(test::data("open3d-testdata/camera_primesense.json"), dir / "camera.json");  // column-major K
+  test::copy_into(test::data("open3d-testdata/camera_primesense.json"),
+                  dir / "camera.json");  // column-major K
   f = open_pose_list(dir.string())->next();
   EXPECT_DOUBLE_EQ(f->intrinsics.fx, 525.0);
   EXPECT_DOUBLE_EQ(f->intrinsics.cx, 319.5);
@@ -350,7 +352,8 @@ TEST(PoseList, IntrinsicsFilesInTheFolder) {
 TEST(Tum, FolderFromTheFr2DeskPair) {
   // Named like a TUM download, so the fr2 intrinsics are taken from the name.
   const fs::path dir = test::make_tum("lib-tum-pair", "rgbd_dataset_freiburg2_desk");
-  test::write_text(dir / "groundtruth.txt", "# timestamp tx ty tz qx qy qz qw\n1.0 0 0 0 0 0 0 1\n2.0 0.1 0 0 0 0 0 1\n");
+  test::write_text(dir / "groundtruth.txt",
+                   "# timestamp tx ty tz qx qy qz qw\n1.0 0 0 0 0 0 0 1\n2.0 0.1 0 0 0 0 0 1\n");
   auto src = open_folder(dir.string());
   EXPECT_EQ(src->kind(), "tum");
   EXPECT_EQ(src->size(), 2u);

@@ -126,9 +126,9 @@ inline std::vector<std::pair<std::size_t, std::size_t>> associate_tum(const std:
 }
 
 /// Associates two parsed TUM lists (rgb, depth); see associate_tum.
-inline std::vector<std::pair<std::size_t, std::size_t>> associate_tum_lists(const std::vector<TumListEntry>& rgb,
-                                                                            const std::vector<TumListEntry>& depth,
-                                                                            double max_difference_s = 0.02) {
+inline std::vector<std::pair<std::size_t, std::size_t>> associate_tum_lists(
+    const std::vector<TumListEntry>& rgb, const std::vector<TumListEntry>& depth,
+    double max_difference_s = 0.02) {
   std::vector<double> a, b;
   a.reserve(rgb.size());
   b.reserve(depth.size());

@@ -39,8 +39,9 @@ struct MatFramePixels {
 /// depth: CV_16UC1 raw units of `metres_per_unit` metres, or CV_32FC1 metres, or empty.
 /// Intrinsics with width/height 0 take the size of the depth image (else of the color image).
 /// Throws InvalidArgument for other Mat types.
-inline Frame wrap(const cv::Mat& color, const cv::Mat& depth, double metres_per_unit, const PinholeIntrinsics& k,
-                  std::size_t index, double timestamp_s, ColorOrder order = ColorOrder::kBGR) {
+inline Frame wrap(const cv::Mat& color, const cv::Mat& depth, double metres_per_unit,
+                  const PinholeIntrinsics& k, std::size_t index, double timestamp_s,
+                  ColorOrder order = ColorOrder::kBGR) {
   if (!color.empty() && color.type() != CV_8UC3)
     throw InvalidArgument("ifs::wrap: color must be CV_8UC3, found type " + std::to_string(color.type()));
   if (!depth.empty() && depth.type() != CV_16UC1 && depth.type() != CV_32FC1)
@@ -59,8 +60,8 @@ inline Frame wrap(const cv::Mat& color, const cv::Mat& depth, double metres_per_
                                             std::ptrdiff_t(px->color.step1()));
   if (!px->depth.empty()) {
     if (px->depth.type() == CV_16UC1) {
-      f.depth.raw = ImageView<const std::uint16_t>(px->depth.ptr<std::uint16_t>(), px->depth.cols, px->depth.rows, 1,
-                                                   std::ptrdiff_t(px->depth.step1()));
+      f.depth.raw = ImageView<const std::uint16_t>(px->depth.ptr<std::uint16_t>(), px->depth.cols,
+                                                   px->depth.rows, 1, std::ptrdiff_t(px->depth.step1()));
       f.depth.metres_per_unit = metres_per_unit;
     } else {
       f.depth.metres = ImageView<const float>(px->depth.ptr<float>(), px->depth.cols, px->depth.rows, 1,
@@ -81,7 +82,8 @@ inline Frame wrap(const cv::Mat& color, const cv::Mat& depth, double metres_per_
 /// frame has no color). No copy: valid while the frame (or its storage) lives; do not write.
 inline cv::Mat color_mat(const Frame& f) {
   if (f.color.empty()) return {};
-  return cv::Mat(f.color.height, f.color.width, CV_8UC(f.color.channels), const_cast<std::uint8_t*>(f.color.data),
+  return cv::Mat(f.color.height, f.color.width, CV_8UC(f.color.channels),
+                 const_cast<std::uint8_t*>(f.color.data),
                  std::size_t(f.color.row_stride) * sizeof(std::uint8_t));
 }
 
@@ -89,10 +91,12 @@ inline cv::Mat color_mat(const Frame& f) {
 /// or CV_32FC1 metres; empty when the frame has no depth. No copy, as color_mat.
 inline cv::Mat depth_mat(const Frame& f) {
   if (f.depth.is_raw())
-    return cv::Mat(f.depth.raw.height, f.depth.raw.width, CV_16UC1, const_cast<std::uint16_t*>(f.depth.raw.data),
+    return cv::Mat(f.depth.raw.height, f.depth.raw.width, CV_16UC1,
+                   const_cast<std::uint16_t*>(f.depth.raw.data),
                    std::size_t(f.depth.raw.row_stride) * sizeof(std::uint16_t));
   if (!f.depth.metres.empty())
-    return cv::Mat(f.depth.metres.height, f.depth.metres.width, CV_32FC1, const_cast<float*>(f.depth.metres.data),
+    return cv::Mat(f.depth.metres.height, f.depth.metres.width, CV_32FC1,
+                   const_cast<float*>(f.depth.metres.data),
                    std::size_t(f.depth.metres.row_stride) * sizeof(float));
   return {};
 }
