@@ -9,6 +9,9 @@
 //    one color and one depth image (each once) and throws InputError naming the file for a
 //    missing, truncated (JPEG without its FF D9 end marker, PNG without IEND, short binary
 //    PNM) or undecodable image. After such an error the next call goes on with the next frame.
+//    ifs never prints; a corrupt image that still ends with its end marker is decoded by
+//    OpenCV, whose JPEG / PNG decoders may then write a warning to stderr themselves.
+//  - Images are read into memory and decoded with cv::imdecode once per frame (as imread).
 //  - Frames own their pixels: the decoded cv::Mats are kept alive through Frame::storage (no
 //    pixel copy). Color is 8-bit BGR as OpenCV decodes it (Frame::color_order == kBGR); gray
 //    or BGRA color images are converted to BGR, 16-bit color images are an error.
