@@ -53,6 +53,7 @@ struct RunArgs {
   double ransac_threshold_m = 0.04;
   int ransac_iterations = 500;
   int min_inliers = 12;
+  bool depth_weighted = false;
   std::size_t selector_stride = 5;
   std::string keyframes_file;
   double sharpness_level = 1.0;
@@ -122,6 +123,7 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
   rs.inlier_threshold_m = a.ransac_threshold_m;
   rs.max_iterations = a.ransac_iterations;
   rs.min_inliers = a.min_inliers;
+  rs.depth_weighted_refit = a.depth_weighted;
   PipelineSettings ps;
   ps.window_size = a.window;
   ps.keep_keyframe_pixels = map != nullptr;
@@ -273,6 +275,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"ransac_threshold_m", a.ransac_threshold_m},
                      {"ransac_iterations", a.ransac_iterations},
                      {"min_inliers", a.min_inliers},
+                     {"depth_weighted", a.depth_weighted},
                      {"selector_stride", a.selector_stride},
                      {"keyframes_file", a.keyframes_file},
                      {"sharpness_level", a.sharpness_level},
@@ -368,6 +371,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--ransac-iterations", a->ransac_iterations, "RANSAC hypotheses at most")->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--min-inliers", a->min_inliers, "Inliers for a valid registration")->capture_default_str();
+  cmd->add_flag("--depth-weighted", a->depth_weighted, "Weight the least-squares refit by Kinect depth noise (z^2)");
   cmd->add_option("--selector-stride", a->selector_stride, "k of --selector stride")->capture_default_str();
   cmd->add_option("--keyframes", a->keyframes_file, "Frame indices for --selector manual, one per line");
   cmd->add_option("--sharpness-level", a->sharpness_level, "Factor on the window's mean sharpness (--selector sharpness)")

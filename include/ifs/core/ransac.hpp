@@ -31,6 +31,10 @@ struct RansacSettings {
   int min_inliers = 12;              ///< fewer inliers is an invalid result
   double min_sample_spread_m = 0.01; ///< a sample whose 2nd principal extent is below this is degenerate
   int refit_rounds = 2;              ///< least-squares refits on the inliers (each re-selects them)
+  /// Weight the refit by the Kinect's axial depth noise, sigma(z) = depth_noise_m_per_m2 * z^2
+  /// (Khoshelham and Elberink 2012): w = 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2).
+  bool depth_weighted_refit = false;
+  double depth_noise_m_per_m2 = 0.0015;
   std::uint64_t seed = 0x1f5eedULL;  ///< each estimate() starts from this seed: same input, same output
 };
 
@@ -103,8 +107,17 @@ class RansacSvdEstimator {
     // Least-squares SVD refit on all inliers of the best hypothesis.
     Pose T = best;
     std::vector<int> inl = inliers_of(c, T, thr2);
+    std::vector<double> weights;
+    if (settings.depth_weighted_refit) {
+      weights.resize(c.size());
+      const double k = settings.depth_noise_m_per_m2;
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const double so = k * c.origin[i].z() * c.origin[i].z(), sc = k * c.candidate[i].z() * c.candidate[i].z();
+        weights[i] = 1.0 / (so * so + sc * sc + 1e-12);
+      }
+    }
     for (int round = 0; round < settings.refit_rounds; ++round) {
-      const auto refit = fit_rigid(c, &inl);
+      const auto refit = fit_rigid(c, &inl, weights.empty() ? nullptr : &weights);
       if (!refit) break;
       std::vector<int> next = inliers_of(c, *refit, thr2);
       if (next.size() < inl.size()) break;  // never trade inliers away

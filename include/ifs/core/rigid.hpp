@@ -26,19 +26,29 @@ struct Correspondences {
 /// the selected indices (all when `indices` is null), by SVD of the cross-covariance
 /// (Umeyama 1991, Eqs. 38-41, scale fixed to 1). Reflection-safe: det(R) = +1 always.
 /// Returns nullopt for fewer than 3 points or a degenerate (collinear/coincident) set.
-inline std::optional<Pose> fit_rigid(const Correspondences& c, const std::vector<int>* indices = nullptr) {
+/// With `weights` (one per correspondence, > 0), the weighted least-squares solution.
+inline std::optional<Pose> fit_rigid(const Correspondences& c, const std::vector<int>* indices = nullptr,
+                                     const std::vector<double>* weights = nullptr) {
   const std::size_t n = indices ? indices->size() : c.size();
   if (n < 3) return std::nullopt;
   auto at = [&](std::size_t k) { return indices ? std::size_t((*indices)[k]) : k; };
+  auto w = [&](std::size_t i) { return weights ? (*weights)[i] : 1.0; };
   Eigen::Vector3d mo = Eigen::Vector3d::Zero(), mc = Eigen::Vector3d::Zero();
+  double wsum = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    mo += c.origin[at(k)];
-    mc += c.candidate[at(k)];
+    const std::size_t i = at(k);
+    mo += w(i) * c.origin[i];
+    mc += w(i) * c.candidate[i];
+    wsum += w(i);
   }
-  mo /= double(n);
-  mc /= double(n);
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // sum (candidate - mc)(origin - mo)^T
-  for (std::size_t k = 0; k < n; ++k) H += (c.candidate[at(k)] - mc) * (c.origin[at(k)] - mo).transpose();
+  if (!(wsum > 0.0)) return std::nullopt;
+  mo /= wsum;
+  mc /= wsum;
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // sum w (candidate - mc)(origin - mo)^T
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = at(k);
+    H += w(i) * (c.candidate[i] - mc) * (c.origin[i] - mo).transpose();
+  }
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d s = svd.singularValues();
   // Rank < 2 (all points on a line or one point): the rotation about that line is free.
