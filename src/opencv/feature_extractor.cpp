@@ -49,8 +49,10 @@ cv::Mat gray_of(const Frame& frame, cv::Mat& storage) {
 /// Variance of the 3x3 Laplacian of `gray` downsampled 2x (INTER_AREA).
 double sharpness_of(const cv::Mat& gray) {
   cv::Mat small, lap;
-  cv::resize(gray, small, cv::Size(gray.cols / 2, gray.rows / 2), 0, 0, cv::INTER_AREA);
-  if (small.empty()) small = gray;
+  if (gray.cols >= 2 && gray.rows >= 2)
+    cv::resize(gray, small, cv::Size(gray.cols / 2, gray.rows / 2), 0, 0, cv::INTER_AREA);
+  else
+    small = gray;
   cv::Laplacian(small, lap, CV_16S, 1);
   cv::Scalar mean, stddev;
   cv::meanStdDev(lap, mean, stddev);
@@ -197,6 +199,11 @@ FrameFeatures FeatureExtractor::extract(const Frame& frame) const {
   cv::Mat gray_storage;
   const cv::Mat gray = gray_of(frame, gray_storage);
   if (s.compute_sharpness) out.sharpness = sharpness_of(gray);
+
+  // Below this size no detector finds a describable keypoint (ORB's patch is 31 px), and some
+  // (BRISK's pyramid) fail outright.
+  constexpr int kMinSide = 32;
+  if (gray.cols < kMinSide || gray.rows < kMinSide) return out;
 
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc;

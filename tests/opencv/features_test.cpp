@@ -224,6 +224,24 @@ TEST(FeatureExtractor, UniformImageGivesNoFeatures) {
   }
 }
 
+TEST(FeatureExtractor, TinyImagesGiveNoFeatures) {
+  // Random texture, valid depth, but too small to describe anything (BRISK's pyramid would fail).
+  for (int side : {1, 2, 5, 31}) {
+    cv::Mat color(side, side, CV_8UC3), depth(side, side, CV_16UC1, cv::Scalar(1500));
+    cv::randu(color, 0, 255);
+    PinholeIntrinsics k = seven_scenes_intrinsics();
+    k.width = k.height = side;
+    const Frame frame = frame_from_mats(color, depth, ColorOrder::kBGR, k, 0);
+    for (FeatureType t : kFreeTypes) {
+      SCOPED_TRACE(std::string(feature_type_name(t)) + " " + std::to_string(side));
+      FrameFeatures f;
+      ASSERT_NO_THROW(f = FeatureExtractor(settings_for(t)).extract(frame));
+      EXPECT_EQ(f.size(), 0u);
+      EXPECT_GE(f.sharpness, 0.0);
+    }
+  }
+}
+
 TEST(FeatureExtractor, InvalidDepthGivesNoPoints) {
   const test::SevenScenesImages im = read_seven_scenes_images(0);
   const cv::Mat zeros(im.depth_mm.size(), CV_16UC1, cv::Scalar(0));

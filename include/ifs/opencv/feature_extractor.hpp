@@ -68,10 +68,11 @@ struct FeatureSettings {
 /// back-projected with Frame::intrinsics (which describe the depth image) and kept, in
 /// detection order. The result is deterministic: the same frame gives the same features.
 ///
-/// A frame without texture or without valid depth gives empty features (no exception). A frame
-/// without color, with a channel count other than 1 or 3, or with zero focal lengths is a bad
-/// argument (InvalidArgument). extract() may be called from several threads; calls on one
-/// extractor are serialized (use one extractor per thread for parallel extraction).
+/// A frame without texture, without valid depth or smaller than 32x32 pixels gives empty
+/// features (no exception). A frame without color, with a channel count other than 1 or 3, or
+/// with zero focal lengths is a bad argument (InvalidArgument). extract() may be called from
+/// several threads; calls on one extractor are serialized (use one extractor per thread for
+/// parallel extraction).
 class FeatureExtractor {
  public:
   /// Throws InvalidArgument for settings outside their domain (see FeatureSettings) and for
