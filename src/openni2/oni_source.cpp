@@ -6,9 +6,13 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -68,6 +72,53 @@ std::size_t usable_count(int openni_count, const OniScan::Node& node) {
     return std::min<std::size_t>(std::size_t(openni_count), node.data_records);
   return node.data_records;
 }
+
+/// OpenNI2 keeps one device per URI: a second Device::open of a path that is open already
+/// joins the first one's player, and the two would take each other's frames. Each open source
+/// therefore plays its file under a path of its own: the k-th concurrent one of a file as
+/// "dir/./.../file" with k "./" (the same file to the operating system, another URI to OpenNI2).
+class PlaybackPaths {
+ public:
+  static std::pair<std::string, std::size_t> acquire(const std::string& path) {
+    const std::string key = canonical_key(path);
+    std::lock_guard<std::mutex> lock(mutex());
+    std::set<std::size_t>& used = in_use()[key];
+    std::size_t k = 0;
+    while (used.count(k)) ++k;
+    used.insert(k);
+    std::string alias = path;
+    if (k > 0) {
+      const std::filesystem::path p(path);
+      std::string dots;
+      for (std::size_t i = 0; i < k; ++i) dots += "./";
+      alias = (p.parent_path().empty() ? std::string() : p.parent_path().string() + "/") + dots + p.filename().string();
+    }
+    return {alias, k};
+  }
+  static void release(const std::string& path, std::size_t k) {
+    const std::string key = canonical_key(path);
+    std::lock_guard<std::mutex> lock(mutex());
+    auto it = in_use().find(key);
+    if (it == in_use().end()) return;
+    it->second.erase(k);
+    if (it->second.empty()) in_use().erase(it);
+  }
+
+ private:
+  static std::string canonical_key(const std::string& path) {
+    std::error_code ec;
+    const auto c = std::filesystem::weakly_canonical(path, ec);
+    return ec ? path : c.string();
+  }
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::map<std::string, std::set<std::size_t>>& in_use() {
+    static std::map<std::string, std::set<std::size_t>> m;
+    return m;
+  }
+};
 
 /// Rejects what the scan says cannot be played, with the reason.
 void check_scan(const std::string& path, const OniScan& scan) {
@@ -131,6 +182,7 @@ class OniSource final : public FrameSource {
   std::string progress() const;
 
   std::string path_;
+  std::optional<std::size_t> alias_;  ///< the PlaybackPaths slot held
   openni::Device device_;
   openni::VideoStream depth_;
   openni::VideoStream color_;
@@ -159,7 +211,9 @@ void OniSource::open(const OniOptions& options) {
   check_scan(path_, scan);
   oni_detail::ensure_openni();
 
-  if (device_.open(path_.c_str()) != openni::STATUS_OK) {
+  const auto [uri, slot] = PlaybackPaths::acquire(path_);
+  alias_ = slot;
+  if (device_.open(uri.c_str()) != openni::STATUS_OK) {
     const std::string e = oni_detail::openni_error();
     fail("OpenNI2 cannot play it: " + (e.empty() ? "not a playable OpenNI recording or no frames" : e));
   }
@@ -174,7 +228,7 @@ void OniSource::open(const OniOptions& options) {
     fail("OpenNI2 cannot step through it frame by frame: " + oni_detail::openni_error());
 
   if (!device_.hasSensor(openni::SENSOR_DEPTH) || depth_.create(device_, openni::SENSOR_DEPTH) != openni::STATUS_OK)
-    fail("OpenNI2 finds no depth stream in it " + oni_detail::openni_error());
+    fail("OpenNI2 finds no depth stream in it: " + oni_detail::openni_error());
   const OniScan::Node* image = scan.first(oni_detail::kNodeImage);
   if (image && image->data_records > 0 && device_.hasSensor(openni::SENSOR_COLOR)) {
     if (color_.create(device_, openni::SENSOR_COLOR) != openni::STATUS_OK)
@@ -183,11 +237,7 @@ void OniSource::open(const OniOptions& options) {
   }
 
   depth_count_ = usable_count(pc->getNumberOfFrames(depth_), *scan.first(oni_detail::kNodeDepth));
-  if (has_color_) {
-    color_count_ = usable_count(pc->getNumberOfFrames(color_), *image);
-    has_color_ = color_count_ > 0;
-    if (!has_color_) color_.destroy();
-  }
+  if (has_color_) color_count_ = usable_count(pc->getNumberOfFrames(color_), *image);  // > 0: records found
 
   const openni::VideoMode dm = depth_.getVideoMode();
   if (dm.getPixelFormat() != openni::PIXEL_FORMAT_DEPTH_1_MM && dm.getPixelFormat() != openni::PIXEL_FORMAT_DEPTH_100_UM)
@@ -225,13 +275,16 @@ void OniSource::close() noexcept {
   // OpenNI2's player thread reads on after the frame it last delivered (to the next frame
   // request, or round to the first frame at the end) and walks its stream list unlocked
   // between records: give it time to come to rest before its streams go away.
-  if (!device_.isValid()) return;
-  if (color_.isValid()) color_.stop();
-  if (depth_.isValid()) depth_.stop();
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  if (color_.isValid()) color_.destroy();
-  if (depth_.isValid()) depth_.destroy();
-  device_.close();
+  if (device_.isValid()) {
+    if (color_.isValid()) color_.stop();
+    if (depth_.isValid()) depth_.stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (color_.isValid()) color_.destroy();
+    if (depth_.isValid()) depth_.destroy();
+    device_.close();
+  }
+  if (alias_) PlaybackPaths::release(path_, *alias_);
+  alias_.reset();
 }
 
 std::string OniSource::progress() const {

@@ -127,6 +127,30 @@ TEST(OniSource, FramesOwnTheirPixelsAndMatchOpenNI2) {
   }
 }
 
+TEST(OniSource, TwoSourcesOnOneFilePlayIndependently) {
+  // OpenNI2 shares one player between two opens of the same path; each source must get all
+  // 12 frames nonetheless, read interleaved.
+  auto a = open_oni(kinect());
+  auto b = open_oni(kinect());
+  auto c = open_oni(data("oni/../oni/kinect-v1-12frames.oni").string());
+  std::size_t n = 0;
+  while (true) {
+    const auto fa = a->next(), fb = b->next(), fc = c->next();
+    ASSERT_EQ(bool(fa), bool(fb));
+    ASSERT_EQ(bool(fa), bool(fc));
+    if (!fa) break;
+    EXPECT_EQ(fa->timestamp_s, fb->timestamp_s);
+    EXPECT_EQ(fa->timestamp_s, fc->timestamp_s);
+    EXPECT_EQ(0, std::memcmp(fa->depth.raw.data, fb->depth.raw.data, 640 * 480 * 2));
+    EXPECT_EQ(0, std::memcmp(fa->color.data, fc->color.data, 640 * 480 * 3));
+    ++n;
+  }
+  EXPECT_EQ(n, 12u);
+  b.reset();  // a slot freed and taken again
+  auto d = open_oni(kinect());
+  EXPECT_TRUE(d->next());
+}
+
 TEST(OniSource, GivenIntrinsicsTakeTheImageSizeWhenTheyHaveNone) {
   OniOptions o;
   PinholeIntrinsics k;
@@ -173,7 +197,9 @@ TEST(OniSource, TruncatedRecordingWithoutSeekTablesIsTruncatedToo) {
   all.resize(all.size() * 4 / 10);
   for (const test::RawRecord& r : test::raw_records(all))
     if (r.type == 0x0D) std::memset(all.data() + r.offset + r.fields_size - 8, 0, 8);  // seek table position
-  const fs::path p = scratch("oni-truncated-noseek") / "cut.oni";
+  // A new name each run: OpenNI2 keeps the device of a file it could not finish playing.
+  static int run = 0;
+  const fs::path p = scratch("oni-truncated-noseek-" + std::to_string(run++)) / "cut.oni";
   test::write_bytes(p, all);
   const test::Played played = test::play_with_openni(p.string(), 1500);
   EXPECT_EQ(played.depth_declared, 12);

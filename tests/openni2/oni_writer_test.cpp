@@ -283,6 +283,98 @@ TEST(OniWriter, CorruptColorFrameIsReportedNotSkipped) {
   EXPECT_EQ(got, 2u);
 }
 
+std::uint64_t u64_at(const std::vector<char>& b, std::size_t at) {
+  std::uint64_t v;
+  std::memcpy(&v, b.data() + at, 8);
+  return v;
+}
+
+// OpenNI2 2.2's PlaybackControl::seek crashes (also on the real Kinect recording), so the seek
+// tables are checked here by their structure: OpenNI2 itself only checks their size at open.
+TEST(OniWriter, SeekTablesPointAtTheFrames) {
+  const auto frames = codec_frames(32, 24);
+  const fs::path out = scratch("oni-seek") / "seek.oni";
+  VectorSource src(frames, 25.0);
+  ASSERT_EQ(write_oni(src, out.string()), 5u);
+  const auto b = test::read_bytes(out);
+  const auto records = test::raw_records(b);
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back().type, 0x0Bu);  // END
+  EXPECT_EQ(records.back().offset + 28, b.size());
+  EXPECT_EQ(u64_at(b, 12), 4u * 40000u);  // header: the largest timestamp [us]
+  EXPECT_EQ(test::u32_at(b, 20), 2u);      // header: the largest node id
+  int tables = 0;
+  for (const test::RawRecord& node : records) {
+    if (node.type != 0x0D) continue;  // NODE_ADDED: name, type, codec, frames, min ts, max ts, seek table
+    const std::size_t name_len = test::u32_at(b, node.offset + 28);
+    const std::size_t f = node.offset + 28 + 4 + name_len;
+    EXPECT_EQ(test::u32_at(b, f + 8), 5u) << "frames of node " << node.node;
+    EXPECT_EQ(u64_at(b, f + 12), 0u);
+    EXPECT_EQ(u64_at(b, f + 20), 4u * 40000u);
+    const std::uint64_t table_at = u64_at(b, f + 28);
+    const test::RawRecord* table = nullptr;
+    for (const test::RawRecord& r : records)
+      if (r.offset == table_at) table = &r;
+    ASSERT_NE(table, nullptr);
+    EXPECT_EQ(table->type, 0x0Eu);
+    EXPECT_EQ(table->node, node.node);
+    ASSERT_EQ(table->payload_size, 6u * 20u);  // an empty entry 0, then one per frame
+    const std::size_t p = table->offset + table->fields_size;
+    EXPECT_EQ(u64_at(b, p), 0u);
+    for (std::uint32_t k = 1; k <= 5; ++k) {
+      const std::size_t e = p + 20 * k;  // timestamp u64, configuration u32, position u64
+      const std::uint64_t at = u64_at(b, e + 12);
+      ASSERT_LT(at + 40, b.size());
+      EXPECT_EQ(test::u32_at(b, at + 4), 0x0Au);  // NEW_DATA
+      EXPECT_EQ(test::u32_at(b, at + 8), node.node);
+      EXPECT_EQ(u64_at(b, at + 28), u64_at(b, e));          // its timestamp
+      EXPECT_EQ(u64_at(b, e), std::uint64_t(k - 1) * 40000u);
+      EXPECT_EQ(test::u32_at(b, at + 36), k);              // its frame number
+    }
+    ++tables;
+  }
+  EXPECT_EQ(tables, 2);
+}
+
+// What a recording that was killed mid-way looks like (OpenNI2's recorder writes its counts,
+// seek tables and end record only when it is closed): frames "unknown" (0xFFFFFFFF), no seek
+// table, no end, the last record cut short. Its complete frames play.
+TEST(OniWriter, UnfinishedRecordingPlaysItsCompleteFrames) {
+  const auto frames = codec_frames(32, 24);
+  const fs::path out = scratch("oni-unfinished") / "killed.oni";
+  VectorSource src(frames, 25.0);
+  ASSERT_EQ(write_oni(src, out.string()), 5u);
+  auto b = test::read_bytes(out);
+  const auto records = test::raw_records(b);
+  std::size_t cut = 0;
+  int depth_frames = 0;
+  for (const test::RawRecord& r : records) {
+    if (r.type == 0x0D) {
+      const std::size_t f = r.offset + 28 + 4 + test::u32_at(b, r.offset + 28);
+      std::memset(b.data() + f + 8, 0xFF, 4);    // frames: unknown
+      std::memset(b.data() + f + 20, 0xFF, 8);   // max timestamp: unknown
+      std::memset(b.data() + f + 28, 0x00, 8);   // no seek table
+    }
+    if (r.type == 0x0A && r.node == 1 && ++depth_frames == 5) cut = r.offset + r.fields_size + r.payload_size / 2;
+  }
+  std::memset(b.data() + 12, 0xFF, 8);  // header max timestamp: unknown
+  ASSERT_GT(cut, 0u);
+  b.resize(cut);
+  test::write_bytes(out, b);
+
+  auto oni = open_oni(out.string());
+  EXPECT_EQ(oni->size(), std::optional<std::size_t>(4));
+  std::size_t n = 0;
+  while (auto f = oni->next()) {
+    ASSERT_LT(n, 4u);
+    EXPECT_EQ(0, std::memcmp(f->depth.raw.data, frames[n].depth.raw.data, 32 * 24 * 2)) << n;
+    EXPECT_EQ(f->color.width, 32);  // JPEG of noise: not compared
+    EXPECT_NEAR(f->timestamp_s, 0.04 * double(n), 1e-9);
+    ++n;
+  }
+  EXPECT_EQ(n, 4u);
+}
+
 TEST(OniWriter, RejectsBadInputAndLeavesNoFile) {
   const fs::path dir = scratch("oni-write-errors");
   const fs::path out = dir / "x.oni";
