@@ -74,3 +74,8 @@ add_test(NAME package.add_subdirectory
                  --build-generator ${CMAKE_GENERATOR} --build-makeprogram ${CMAKE_MAKE_PROGRAM}
                  --build-options -DIFS_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=$<CONFIG>
                  --test-command consumer_add_subdirectory)
+
+# ---- examples on the real data, checked by a small trajectory checker ---------------------
+if(TARGET ifs_example_custom_selector OR TARGET ifs_example_oni_odometry)
+  add_subdirectory(examples)
+endif()
