@@ -15,3 +15,13 @@ endfunction()
 if(TARGET ifs_flann)
   ifs_add_benchmark(features ifs::opencv ifs::flann ${OpenCV_LIBS})
 endif()
+
+# The whole pipeline end to end on 7-Scenes (a plain program: prints a table, writes JSON).
+if(TARGET ifs_flann)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(ifs_bench_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.cpp)
+  target_link_libraries(ifs_bench_pipeline PRIVATE ifs::opencv ifs::flann nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  target_include_directories(ifs_bench_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(ifs_bench_pipeline PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
+  ifs_target_warnings(ifs_bench_pipeline)
+endif()
