@@ -19,9 +19,15 @@
 namespace ifs {
 
 struct GaitBlurSettings {
+  enum class Kind {
+    kRoll,    ///< rotation about the image centre, as the sensor's roll makes it
+    kLinear,  ///< a straight kernel along direction_deg
+  };
+  Kind kind = Kind::kLinear;
   double frequency_hz = 1.0;  ///< roll oscillations per second (a trot: about one per stride)
-  double max_blur_px = 24.0;  ///< blur length midway between inflection points [px]
-  double direction_deg = 0.0; ///< blur direction in the image (0: horizontal)
+  double max_blur_px = 24.0;  ///< blur length midway between inflection points [px]; for kRoll,
+                              ///< at the image corners (less towards the centre)
+  double direction_deg = 0.0; ///< kLinear: blur direction in the image (0: horizontal)
   double phase_rad = 0.0;     ///< gait phase at t = 0
   double sharp_below_px = 1.0;///< blur shorter than this is not applied (a sharp frame)
 
@@ -68,6 +74,39 @@ inline Image<std::uint8_t> directional_blur(ImageView<const std::uint8_t> in, do
   return out;
 }
 
+/// Blurs an interleaved 8-bit image by rotating it about its centre through `angle_rad` during
+/// the exposure: the average of evenly spaced rotations in [-angle/2, angle/2] (nearest pixel),
+/// as many as the blur length at the corners in pixels. Pixels that rotate in from outside the
+/// image take the border value.
+inline Image<std::uint8_t> roll_blur(ImageView<const std::uint8_t> in, double angle_rad) {
+  const double cx = (in.width - 1) / 2.0, cy = (in.height - 1) / 2.0;
+  const double r_max = std::sqrt(cx * cx + cy * cy);
+  const int taps = std::max(1, int(std::ceil(angle_rad * r_max)));
+  const int c = in.channels;
+  std::vector<std::uint32_t> acc(std::size_t(in.width) * std::size_t(in.height) * std::size_t(c), 0);
+  for (int k = 0; k < taps; ++k) {
+    const double a = taps == 1 ? 0.0 : angle_rad * ((k + 0.5) / taps - 0.5);
+    const double ca = std::cos(a), sa = std::sin(a);
+    for (int v = 0; v < in.height; ++v) {
+      const double dy = v - cy;
+      // Source pixel of (u, v) under the rotation: linear in u along the row.
+      double su = cx + ca * (0 - cx) - sa * dy, sv = cy + sa * (0 - cx) + ca * dy;
+      std::uint32_t* row = acc.data() + std::size_t(v) * std::size_t(in.width) * std::size_t(c);
+      for (int u = 0; u < in.width; ++u, su += ca, sv += sa) {
+        const int iu = std::clamp(int(std::lround(su)), 0, in.width - 1);
+        const int iv = std::clamp(int(std::lround(sv)), 0, in.height - 1);
+        const std::uint8_t* p = in.row(iv) + std::ptrdiff_t(iu) * c;
+        for (int ch = 0; ch < c; ++ch) row[std::size_t(u) * std::size_t(c) + std::size_t(ch)] += p[ch];
+      }
+    }
+  }
+  Image<std::uint8_t> out(in.width, in.height, c);
+  const std::uint32_t half = std::uint32_t(taps) / 2;
+  std::uint8_t* o = out.data();
+  for (std::size_t i = 0; i < acc.size(); ++i) o[i] = std::uint8_t((acc[i] + half) / std::uint32_t(taps));
+  return out;
+}
+
 /// Source decorator: applies gait blur to the color image of every frame (depth untouched),
 /// with the blur length given by the frame's timestamp. Deterministic.
 class GaitBlurSource : public SourceDecorator {
@@ -90,7 +129,12 @@ class GaitBlurSource : public SourceDecorator {
     };
     auto keep = std::make_shared<Keep>();
     keep->original = f->storage;
-    keep->color = directional_blur(f->color, len, s_.direction_deg);
+    if (s_.kind == GaitBlurSettings::Kind::kRoll) {
+      const double r_max = 0.5 * std::hypot(double(f->color.width - 1), double(f->color.height - 1));
+      keep->color = roll_blur(f->color, len / std::max(1.0, r_max));
+    } else {
+      keep->color = directional_blur(f->color, len, s_.direction_deg);
+    }
     f->color = keep->color.view();
     f->storage = std::move(keep);
     return f;

@@ -146,8 +146,10 @@ class Pipeline {
     for (auto& e : buffer_) release_entry(e, out, false);
     buffer_.clear();
     if (origin_) {
-      release_entry(*origin_, out, true, /*as_origin=*/true);
+      Entry last = std::move(*origin_);
       origin_.reset();
+      release_entry(last, out, !pending_start_, /*as_origin=*/true);
+      pending_start_ = false;
     }
     return out;
   }
@@ -276,6 +278,10 @@ class Pipeline {
     out.windows.push_back(std::move(rec));
 
     if (sel.chosen) {
+      if (pending_start_) {  // the segment's first registration: its origin becomes a keyframe
+        emit_keyframe(out, true);
+        pending_start_ = false;
+      }
       const std::size_t p = *sel.chosen;
       for (std::size_t i = 0; i < p; ++i) release_entry(buffer_[i], out, false);
       Entry chosen = std::move(buffer_[p]);
@@ -293,6 +299,15 @@ class Pipeline {
       buffer_.clear();
       return;
     }
+    if (pending_start_) {
+      // A segment starts only at a frame that registers to a frame of its window: this one
+      // does not, so it is dropped and the next frame is tried (no new break is declared).
+      Entry dropped = std::move(*origin_);
+      origin_.reset();
+      release_entry(dropped, out, false);
+      start_segment(out);
+      return;
+    }
     if (at_end) {
       // Nothing left registers to the origin: the remaining frames stay unregistered.
       for (auto& e : buffer_) release_entry(e, out, false);
@@ -300,7 +315,8 @@ class Pipeline {
       return;
     }
     // Tracking break: the segment ends at the origin; a new one starts at the next frame
-    // that has enough features, placed at the last known pose.
+    // that can be registered, placed at the last known pose (its relation to the previous
+    // segment is unknown).
     out.breaks.push_back({origin_->frame.index, segment_ + 1});
     last_pose_ = origin_->pose;
     release_entry(*origin_, out, true, true);
@@ -319,7 +335,7 @@ class Pipeline {
     buffer_.pop_front();
     origin_->pose = last_pose_;
     origin_->last_result = RigidResult{};
-    emit_keyframe(out, true);
+    pending_start_ = true;  // a keyframe once it registers to a frame of its window
     for (auto& e : buffer_) e.last_eval.reset();
   }
 
@@ -374,6 +390,7 @@ class Pipeline {
   std::optional<Entry> origin_;
   Pose last_pose_ = Pose::Identity();
   int segment_ = 0;
+  bool pending_start_ = false;
   StageTimes times_;
 };
 
