@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -93,5 +94,16 @@ void ensure_openni();
 
 /// OpenNI2's last error text, trimmed of tabs and newlines ("" when there is none).
 std::string openni_error();
+
+/// Runs `task` on ifs's one OpenNI2 thread and waits for it; rethrows what it throws. Every
+/// OpenNI2 call of ifs runs there, for two reasons found the hard way:
+///  - OpenNI2 wakes every thread that ever waited for frames whenever any frame arrives, and a
+///    waiting thread woken without a frame of its own asks its player for one more; two frames
+///    then come for one request and the first is overwritten before it is read. With one
+///    waiting thread no wake is spurious.
+///  - Debian's OpenNI2 2.2 keeps per-thread state for each thread that calls it and, when a new
+///    thread calls it, probes the earlier ones with pthread_kill(tid, 0): once one of them has
+///    exited, that probe is undefined behaviour and crashes. One long-lived thread is safe.
+void run_on_playback_thread(const std::function<void()>& task);
 
 }  // namespace ifs::oni_detail

@@ -41,9 +41,7 @@ struct LiveSession {
   }
 };
 
-}  // namespace
-
-std::size_t record_oni(const std::string& path, std::size_t frame_count, const std::function<bool()>& stop) {
+std::size_t record_here(const std::string& path, std::size_t frame_count, const std::function<bool()>& stop) {
   oni_detail::ensure_openni();
   openni::Array<openni::DeviceInfo> devices;
   openni::OpenNI::enumerateDevices(&devices);
@@ -94,6 +92,14 @@ std::size_t record_oni(const std::string& path, std::size_t frame_count, const s
     openni::VideoFrameRef f;
     if (s.depth.readFrame(&f) == openni::STATUS_OK) ++n;
   }
+  return n;
+}
+
+}  // namespace
+
+std::size_t record_oni(const std::string& path, std::size_t frame_count, const std::function<bool()>& stop) {
+  std::size_t n = 0;
+  oni_detail::run_on_playback_thread([&] { n = record_here(path, frame_count, stop); });
   return n;
 }
 

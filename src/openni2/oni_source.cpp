@@ -177,6 +177,7 @@ class OniSource final : public FrameSource {
   void open(const OniOptions& options);
   void close() noexcept;
   void fetch();
+  void fetch_here();
   void take_depth(const openni::VideoFrameRef& f);
   void take_color(const openni::VideoFrameRef& f);
   std::string progress() const;
@@ -198,12 +199,14 @@ class OniSource final : public FrameSource {
 
 OniSource::OniSource(std::string path, const OniOptions& options)
     : path_(std::move(path)), timeout_ms_(options.frame_timeout_ms > 0 ? options.frame_timeout_ms : 3000) {
-  try {
-    open(options);
-  } catch (...) {
-    close();
-    throw;
-  }
+  oni_detail::run_on_playback_thread([&] {
+    try {
+      open(options);
+    } catch (...) {
+      close();
+      throw;
+    }
+  });
 }
 
 void OniSource::open(const OniOptions& options) {
@@ -269,7 +272,13 @@ void OniSource::open(const OniOptions& options) {
     fail("OpenNI2 cannot start its color stream: " + oni_detail::openni_error());
 }
 
-OniSource::~OniSource() { close(); }
+OniSource::~OniSource() {
+  try {
+    oni_detail::run_on_playback_thread([this] { close(); });
+  } catch (...) {  // no playback thread to be had: close here
+    close();
+  }
+}
 
 void OniSource::close() noexcept {
   // OpenNI2's player thread reads on after the frame it last delivered (to the next frame
@@ -296,7 +305,12 @@ std::string OniSource::progress() const {
 // Asks OpenNI2 for the next frame of whichever stream still has frames to come. OpenNI2 has
 // no end-of-file event for a recording (a read past the end just times out), so the counts
 // decide what is still to come and the wait is bounded only to catch frames that never come.
+// The wait runs on ifs's one playback thread (see oni_detail::run_on_playback_thread).
 void OniSource::fetch() {
+  oni_detail::run_on_playback_thread([this] { fetch_here(); });
+}
+
+void OniSource::fetch_here() {
   openni::VideoStream* streams[2];
   int n = 0;
   if (depth_received_ < depth_count_) streams[n++] = &depth_;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -149,6 +150,42 @@ TEST(OniSource, TwoSourcesOnOneFilePlayIndependently) {
   b.reset();  // a slot freed and taken again
   auto d = open_oni(kinect());
   EXPECT_TRUE(d->next());
+}
+
+TEST(OniSource, SourcesInSeveralThreadsGetEveryFrame) {
+  // OpenNI2 wakes every thread that ever waited for frames on each new frame, and a wake that
+  // finds no frame asks the player for one more (frames got dropped); Debian's OpenNI2 crashes
+  // when a thread calls it after an earlier caller thread has exited (the test after this one
+  // crashed). Threads that read their own sources at once, and end, must get every frame.
+  // (Before the fix: 1 in 3 runs dropped a frame.)
+  const test::Played ref = test::play_with_openni(kinect());
+  ASSERT_EQ(ref.depth.size(), 12u);
+  // Half the threads read a depth-only recording: there every record is a frame of one stream,
+  // so an extra frame request would overwrite a frame not yet read.
+  const fs::path depth_only = scratch("oni-threads") / "depth.oni";
+  test::rerecord_one_stream(kinect(), depth_only.string(), openni::SENSOR_DEPTH);
+  std::vector<std::string> errors(4);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < errors.size(); ++t)
+    threads.emplace_back([&, t] {
+      try {
+        for (int round = 0; round < 3; ++round) {
+          auto src = open_oni(t % 2 ? depth_only.string() : kinect());
+          std::size_t n = 0;
+          while (auto f = src->next()) {
+            if (std::memcmp(f->depth.raw.data, ref.depth[n].bytes.data(), 640 * 480 * 2) != 0)
+              errors[t] = "depth frame " + std::to_string(n) + " differs";
+            ++n;
+            std::this_thread::sleep_for(std::chrono::milliseconds(3 * int(t)));  // readers of different pace
+          }
+          if (n != 12) errors[t] = std::to_string(n) + " frames";
+        }
+      } catch (const std::exception& e) {
+        errors[t] = e.what();
+      }
+    });
+  for (std::thread& th : threads) th.join();
+  for (const std::string& e : errors) EXPECT_EQ(e, "");
 }
 
 TEST(OniSource, GivenIntrinsicsTakeTheImageSizeWhenTheyHaveNone) {

@@ -25,6 +25,7 @@
 #include <ifs/core/frame.hpp>
 #include <ifs/core/frame_source.hpp>
 
+#include "../../src/openni2/oni_format.hpp"  // ifs's OpenNI2 playback thread, for the tests too
 #include "test_data.hpp"
 
 namespace ifs::test {
@@ -121,7 +122,7 @@ inline void close_playback(openni::Device& dev, std::vector<openni::VideoStream*
 /// Plays `path` through the OpenNI2 API (manual stepping) and keeps every frame. The counts
 /// come from PlaybackControl::getNumberOfFrames; a wait that times out ends it (a truncated
 /// file: its device and streams are then left open, see below).
-inline Played play_with_openni(const std::string& path, int timeout_ms = 5000) {
+inline Played play_with_openni_here(const std::string& path, int timeout_ms) {
   using namespace openni;
   if (OpenNI::initialize() != STATUS_OK) throw std::runtime_error("OpenNI2 does not initialise");
   // No OpenNI::shutdown(): ifs holds OpenNI2 for the process.
@@ -185,9 +186,17 @@ inline Played play_with_openni(const std::string& path, int timeout_ms = 5000) {
   return p;
 }
 
-/// Records one stream of an .oni file to a new .oni file with OpenNI2's own Recorder
-/// (a depth-only or color-only recording as OpenNI2 writes it).
-inline void rerecord_one_stream(const std::string& from, const std::string& to, openni::SensorType sensor) {
+/// Plays `path` through the OpenNI2 API (see play_with_openni_here), on ifs's OpenNI2 playback
+/// thread: OpenNI2 wakes every thread that ever waited for frames on each new frame, and a
+/// wait woken so asks for one frame more than it reads (frames then get overwritten). All the
+/// waiting in this test process happens on that one thread, as ifs does it.
+inline Played play_with_openni(const std::string& path, int timeout_ms = 5000) {
+  Played p;
+  oni_detail::run_on_playback_thread([&] { p = play_with_openni_here(path, timeout_ms); });
+  return p;
+}
+
+inline void rerecord_one_stream_here(const std::string& from, const std::string& to, openni::SensorType sensor) {
   using namespace openni;
   if (OpenNI::initialize() != STATUS_OK) throw std::runtime_error("OpenNI2 does not initialise");
   Device dev;
@@ -217,6 +226,12 @@ inline void rerecord_one_stream(const std::string& from, const std::string& to, 
     r.destroy();  // writes the seek table and the end record
   }
   close_playback(dev, {&s});
+}
+
+/// Records one stream of an .oni file to a new .oni file with OpenNI2's own Recorder
+/// (a depth-only or color-only recording as OpenNI2 writes it), on the playback thread.
+inline void rerecord_one_stream(const std::string& from, const std::string& to, openni::SensorType sensor) {
+  oni_detail::run_on_playback_thread([&] { rerecord_one_stream_here(from, to, sensor); });
 }
 
 inline std::vector<char> read_bytes(const std::filesystem::path& p) {

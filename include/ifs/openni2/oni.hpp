@@ -60,7 +60,8 @@ std::size_t write_oni(FrameSource& source, const std::string& path, const OniWri
 /// each frame when frame_count > 0) from the first live OpenNI2 device to an .oni file with
 /// openni::Recorder (depth 16zT, color JPEG). Returns the number of depth frames recorded.
 /// Throws std::runtime_error with a clear message when no device is present ("no OpenNI2
-/// device found: ...") or it stops delivering frames.
+/// device found: ...") or it stops delivering frames. Runs on ifs's OpenNI2 thread (where
+/// `stop` is called too); .oni playback in other threads waits meanwhile.
 std::size_t record_oni(const std::string& path, std::size_t frame_count,
                        const std::function<bool()>& stop = {});
 
