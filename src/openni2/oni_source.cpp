@@ -332,9 +332,10 @@ void OniSource::fetch_here() {
 
 void OniSource::take_depth(const openni::VideoFrameRef& f) {
   const std::size_t expected = depth_received_ + 1;
-  if (f.getFrameIndex() > 0 && std::size_t(f.getFrameIndex()) > expected)
+  // OpenNI2 skips a frame it cannot decode (and, repeating, wraps round to frame 1).
+  if (f.getFrameIndex() > 0 && std::size_t(f.getFrameIndex()) != expected)
     fail("corrupt: depth frame " + std::to_string(expected) + " of " + std::to_string(depth_count_) +
-         " cannot be decoded (OpenNI2 skipped to frame " + std::to_string(f.getFrameIndex()) + ")");
+         " cannot be decoded (OpenNI2 went on to frame " + std::to_string(f.getFrameIndex()) + ")");
   const int w = f.getWidth(), h = f.getHeight(), stride = f.getStrideInBytes();
   if (w <= 0 || h <= 0 || stride < w * 2 || f.getDataSize() < stride * (h - 1) + w * 2)
     fail("corrupt: depth frame " + std::to_string(expected) + " is smaller than its " + std::to_string(w) + "x" +
@@ -352,9 +353,10 @@ void OniSource::take_depth(const openni::VideoFrameRef& f) {
 
 void OniSource::take_color(const openni::VideoFrameRef& f) {
   const std::size_t expected = color_received_ + 1;
-  if (f.getFrameIndex() > 0 && std::size_t(f.getFrameIndex()) > expected)
+  // OpenNI2 skips a frame it cannot decode (and, repeating, wraps round to frame 1).
+  if (f.getFrameIndex() > 0 && std::size_t(f.getFrameIndex()) != expected)
     fail("corrupt: color frame " + std::to_string(expected) + " of " + std::to_string(color_count_) +
-         " cannot be decoded (OpenNI2 skipped to frame " + std::to_string(f.getFrameIndex()) + ")");
+         " cannot be decoded (OpenNI2 went on to frame " + std::to_string(f.getFrameIndex()) + ")");
   const int w = f.getWidth(), h = f.getHeight(), stride = f.getStrideInBytes();
   const auto* src = static_cast<const unsigned char*>(f.getData());
   const openni::PixelFormat format = f.getVideoMode().getPixelFormat();

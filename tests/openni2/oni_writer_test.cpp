@@ -278,7 +278,8 @@ TEST(OniWriter, CorruptColorFrameIsReportedNotSkipped) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(out.string()), std::string::npos) << what;
-    EXPECT_NE(what.find("corrupt: color frame 3 of 5 cannot be decoded"), std::string::npos) << what;
+    EXPECT_NE(what.find("corrupt: color frame 3 of 5 cannot be decoded (OpenNI2 went on to frame 4)"), std::string::npos)
+        << what;
   }
   EXPECT_EQ(got, 2u);
 }
@@ -373,6 +374,43 @@ TEST(OniWriter, UnfinishedRecordingPlaysItsCompleteFrames) {
     ++n;
   }
   EXPECT_EQ(n, 4u);
+}
+
+TEST(OniWriter, CorruptLastColorFrameIsReportedNotWaitedForeverOrWrapped) {
+  const auto frames = codec_frames(64, 48);
+  const fs::path out = scratch("oni-corrupt-last") / "bad-last-jpeg.oni";
+  VectorSource src(frames, 25.0);
+  ASSERT_EQ(write_oni(src, out.string()), 5u);
+  auto bytes = test::read_bytes(out);
+  int color_frames = 0;
+  for (const test::RawRecord& r : test::raw_records(bytes))
+    if (r.type == 0x0A && r.node == 2 && ++color_frames == 5)
+      std::memset(bytes.data() + r.offset + r.fields_size, 0x22, r.payload_size);
+  test::write_bytes(out, bytes);
+  OniOptions o;
+  o.frame_timeout_ms = 1000;
+  auto oni = open_oni(out.string(), o);
+  std::size_t got = 0;
+  try {
+    while (oni->next()) ++got;
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    // The frame never comes: the file ends (the wait runs out) or OpenNI2 starts over at frame 1.
+    const std::string what = e.what();
+    const bool waited = what.find("truncated or corrupt: 5 of 5 depth and 4 of 5 color frames arrived") != std::string::npos;
+    const bool wrapped = what.find("corrupt: color frame 5 of 5 cannot be decoded") != std::string::npos;
+    EXPECT_TRUE(waited || wrapped) << what;
+  }
+  EXPECT_EQ(got, 4u);
+}
+
+TEST(OniWriter, OutputIsDeterministic) {
+  const fs::path dir = scratch("oni-deterministic");
+  for (const char* name : {"a.oni", "b.oni"}) {
+    VectorSource src(codec_frames(40, 30), 25.0);
+    ASSERT_EQ(write_oni(src, (dir / name).string()), 5u);
+  }
+  EXPECT_EQ(test::read_bytes(dir / "a.oni"), test::read_bytes(dir / "b.oni"));
 }
 
 TEST(OniWriter, RejectsBadInputAndLeavesNoFile) {
