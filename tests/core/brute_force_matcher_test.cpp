@@ -260,6 +260,61 @@ TEST(BruteForceMatcher, MatchesNaiveReferenceOnRandomDescriptors) {
   }
 }
 
+TEST(BruteForceMatcher, FloatMatchesNaiveReferenceOnRandomDescriptors) {
+  // SIFT-sized random descriptors (half of the candidates near copies of origin rows) against a
+  // naive double-precision search; this exercises the vectorized (AVX2 where present) path.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> value(0.0f, 100.0f), noise(-4.0f, 4.0f);
+  const int cols = 128;
+  Descriptors a, b;
+  a.kind = b.kind = Descriptors::Kind::kFloat;
+  a.rows = 50;
+  b.rows = 70;
+  a.cols = b.cols = cols;
+  for (int k = 0; k < a.rows * cols; ++k) a.floats.push_back(value(rng));
+  for (int j = 0; j < b.rows; ++j)
+    for (int k = 0; k < cols; ++k)
+      b.floats.push_back(j < 35 ? a.float_row((j * 3) % a.rows)[k] + noise(rng) * float(1 + j % 5) : value(rng));
+  auto dist = [&](int i, int j) {
+    double d = 0;
+    for (int k = 0; k < cols; ++k) d += double(a.float_row(i)[k] - b.float_row(j)[k]) * (a.float_row(i)[k] - b.float_row(j)[k]);
+    return std::sqrt(d);
+  };
+  for (bool mutual : {false, true}) {
+    std::vector<Match> expected;
+    for (int i = 0; i < a.rows; ++i) {
+      double best = 1e300, second = 1e300;
+      int bj = -1;
+      for (int j = 0; j < b.rows; ++j) {
+        const double d = dist(i, j);
+        if (d < best) {
+          second = best;
+          best = d;
+          bj = j;
+        } else if (d < second) {
+          second = d;
+        }
+      }
+      if (!(best < 0.8 * second)) continue;
+      if (mutual) {
+        int bi = 0;
+        for (int k = 1; k < a.rows; ++k)
+          if (dist(k, bj) < dist(bi, bj)) bi = k;
+        if (bi != i) continue;
+      }
+      expected.push_back({i, bj, float(best)});
+    }
+    const std::vector<Match> got = BruteForceMatcher(with_ratio(0.8f, mutual)).match(a, b);
+    ASSERT_EQ(got.size(), expected.size());
+    EXPECT_GT(expected.size(), 15u);
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].query, expected[k].query);
+      EXPECT_EQ(got[k].train, expected[k].train);
+      EXPECT_NEAR(got[k].distance, expected[k].distance, 1e-3);
+    }
+  }
+}
+
 TEST(BruteForceMatcher, BadArgumentsThrow) {
   const Descriptors bin = binary(32, {{}});
   const Descriptors bin64 = binary(64, {{}});

@@ -90,6 +90,7 @@ struct Scan {
   std::vector<int> best_index;      // per origin row; -1 when there is no candidate
   std::vector<float> col_best;      // per candidate row
   std::vector<int> col_best_index;  // per candidate row
+  std::vector<int> col_bits;        // per candidate row: the binary scan's col_best, in bits
   void resize(int n_origin, int n_cand) {
     const float inf = std::numeric_limits<float>::infinity();
     best.assign(std::size_t(n_origin), inf);
@@ -97,49 +98,97 @@ struct Scan {
     best_index.assign(std::size_t(n_origin), -1);
     col_best.assign(std::size_t(n_cand), inf);
     col_best_index.assign(std::size_t(n_cand), -1);
+    col_bits.assign(std::size_t(n_cand), std::numeric_limits<int>::max());
   }
 };
 
-// The binary scan with and without the POPCNT instruction: x86-64's baseline has none, and
-// the library call that replaces it is several times slower. Chosen once at run time.
-#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__) && !defined(__POPCNT__)
-#define IFS_DETAIL_POPCNT_DISPATCH 1
+// The kernels are inlined into per-instruction-set entry points (see the dispatch below).
+#if defined(__GNUC__) || defined(__clang__)
 #define IFS_DETAIL_ALWAYS_INLINE inline __attribute__((always_inline))
 #else
 #define IFS_DETAIL_ALWAYS_INLINE inline
 #endif
+// The binary scan with and without the POPCNT instruction: x86-64's baseline has none, and
+// the library call that replaces it is about 10x slower. Chosen once at run time.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__) && !defined(__POPCNT__)
+#define IFS_DETAIL_POPCNT_DISPATCH 1
+#endif
 
-IFS_DETAIL_ALWAYS_INLINE void scan_binary_kernel(const PackedBits& a, const PackedBits& b, bool cols,
-                                                 Scan& s) noexcept {
+/// Hamming distance of two packed rows; `W` words, or `w` words when W == 0.
+template <int W>
+IFS_DETAIL_ALWAYS_INLINE int hamming_words(const std::uint64_t* x, const std::uint64_t* y, int w) noexcept {
+  int d = 0;
+  if constexpr (W > 0) {
+    for (int k = 0; k < W; ++k) d += popcount64(x[k] ^ y[k]);
+  } else {
+    for (int k = 0; k < w; ++k) d += popcount64(x[k] ^ y[k]);
+  }
+  return d;
+}
+
+/// Origin rows i0 .. i0+R-1 against all candidate rows: R rows per pass over the candidates,
+/// so that each candidate row is loaded once per R origin rows.
+template <int R, int W, bool Cols>
+IFS_DETAIL_ALWAYS_INLINE void scan_binary_block(const PackedBits& a, const PackedBits& b, int i0, Scan& s) noexcept {
+  constexpr int kMax = std::numeric_limits<int>::max();
+  int b1[R], b2[R], bi[R];
+  for (int r = 0; r < R; ++r) {
+    b1[r] = b2[r] = kMax;
+    bi[r] = -1;
+  }
   const int w = a.words;
-  for (int i = 0; i < a.rows; ++i) {
-    const std::uint64_t* x = a.row(i);
-    int b1 = std::numeric_limits<int>::max(), b2 = b1, bi = -1;
-    for (int j = 0; j < b.rows; ++j) {
-      const std::uint64_t* y = b.row(j);
-      int d = 0;
-      if (w == 4) {  // ORB, the common case: unrolled
-        d = popcount64(x[0] ^ y[0]) + popcount64(x[1] ^ y[1]) + popcount64(x[2] ^ y[2]) +
-            popcount64(x[3] ^ y[3]);
-      } else {
-        for (int k = 0; k < w; ++k) d += popcount64(x[k] ^ y[k]);
+  for (int j = 0; j < b.rows; ++j) {
+    const std::uint64_t* y = b.row(j);
+    for (int r = 0; r < R; ++r) {  // increasing origin row: ties in col_best keep the lower one
+      const int d = hamming_words<W>(a.row(i0 + r), y, w);
+      if (d < b2[r]) {
+        if (d < b1[r]) {
+          b2[r] = b1[r];
+          b1[r] = d;
+          bi[r] = j;
+        } else {
+          b2[r] = d;
+        }
       }
-      if (d < b1) {
-        b2 = b1;
-        b1 = d;
-        bi = j;
-      } else if (d < b2) {
-        b2 = d;
-      }
-      if (cols && float(d) < s.col_best[std::size_t(j)]) {
-        s.col_best[std::size_t(j)] = float(d);
-        s.col_best_index[std::size_t(j)] = i;
+      if (Cols && d < s.col_bits[std::size_t(j)]) {
+        s.col_bits[std::size_t(j)] = d;
+        s.col_best_index[std::size_t(j)] = i0 + r;
       }
     }
-    s.best_index[std::size_t(i)] = bi;
-    if (bi >= 0) s.best[std::size_t(i)] = float(b1);
-    if (b2 != std::numeric_limits<int>::max()) s.second[std::size_t(i)] = float(b2);
   }
+  for (int r = 0; r < R; ++r) {
+    const std::size_t i = std::size_t(i0 + r);
+    s.best_index[i] = bi[r];
+    if (bi[r] >= 0) s.best[i] = float(b1[r]);
+    if (b2[r] != kMax) s.second[i] = float(b2[r]);
+  }
+}
+
+template <int W, bool Cols>
+IFS_DETAIL_ALWAYS_INLINE void scan_binary_rows(const PackedBits& a, const PackedBits& b, Scan& s) noexcept {
+  int i = 0;
+  for (; i + 4 <= a.rows; i += 4) scan_binary_block<4, W, Cols>(a, b, i, s);
+  for (; i < a.rows; ++i) scan_binary_block<1, W, Cols>(a, b, i, s);
+}
+
+template <bool Cols>
+IFS_DETAIL_ALWAYS_INLINE void scan_binary_widths(const PackedBits& a, const PackedBits& b, Scan& s) noexcept {
+  if (a.words == 4)
+    scan_binary_rows<4, Cols>(a, b, s);
+  else if (a.words == 8)
+    scan_binary_rows<8, Cols>(a, b, s);
+  else
+    scan_binary_rows<0, Cols>(a, b, s);
+}
+
+/// The whole origin x candidate scan; ORB (4 words) and BRISK / AKAZE (8 words) unrolled, the
+/// column minima (for the mutual check) only when asked for.
+IFS_DETAIL_ALWAYS_INLINE void scan_binary_kernel(const PackedBits& a, const PackedBits& b, bool cols,
+                                                 Scan& s) noexcept {
+  if (cols)
+    scan_binary_widths<true>(a, b, s);
+  else
+    scan_binary_widths<false>(a, b, s);
 }
 
 inline void scan_binary_generic(const PackedBits& a, const PackedBits& b, bool cols, Scan& s) noexcept {
@@ -168,8 +217,9 @@ inline void scan_binary(const Descriptors& a, const Descriptors& b, bool cols, S
   scan_binary_generic(pa, pb, cols, s);
 }
 
-/// Squared L2 distance with independent partial sums (so that the compiler can vectorize it).
-inline float l2_squared(const float* x, const float* y, int n) noexcept {
+/// Squared L2 distance with independent partial sums (so that the compiler can vectorize it;
+/// the summation order, hence the result, is the same whatever the vector width).
+IFS_DETAIL_ALWAYS_INLINE float l2_squared(const float* x, const float* y, int n) noexcept {
   float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   int k = 0;
   for (; k + 8 <= n; k += 8)
@@ -185,7 +235,8 @@ inline float l2_squared(const float* x, const float* y, int n) noexcept {
   return sum;
 }
 
-inline void scan_float(const Descriptors& a, const Descriptors& b, bool cols, Scan& s) noexcept {
+template <bool Cols>
+IFS_DETAIL_ALWAYS_INLINE void scan_float_impl(const Descriptors& a, const Descriptors& b, Scan& s) noexcept {
   const float inf = std::numeric_limits<float>::infinity();
   for (int i = 0; i < a.rows; ++i) {
     const float* x = a.float_row(i);
@@ -200,7 +251,7 @@ inline void scan_float(const Descriptors& a, const Descriptors& b, bool cols, Sc
       } else if (d < b2) {
         b2 = d;
       }
-      if (cols && (d < s.col_best[std::size_t(j)] || s.col_best_index[std::size_t(j)] < 0)) {
+      if (Cols && (d < s.col_best[std::size_t(j)] || s.col_best_index[std::size_t(j)] < 0)) {
         s.col_best[std::size_t(j)] = d;
         s.col_best_index[std::size_t(j)] = i;
       }
@@ -209,6 +260,40 @@ inline void scan_float(const Descriptors& a, const Descriptors& b, bool cols, Sc
     s.best[std::size_t(i)] = b1;
     s.second[std::size_t(i)] = b2;
   }
+}
+
+inline void scan_float_generic(const Descriptors& a, const Descriptors& b, bool cols, Scan& s) noexcept {
+  if (cols)
+    scan_float_impl<true>(a, b, s);
+  else
+    scan_float_impl<false>(a, b, s);
+}
+
+// The float scan with 8-wide AVX2 vectors where the CPU has them (no FMA: the same roundings,
+// hence the same matches, as the baseline SSE2 code).
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__) && !defined(__AVX2__)
+#define IFS_DETAIL_AVX2_DISPATCH 1
+__attribute__((target("avx2"))) inline void scan_float_avx2(const Descriptors& a, const Descriptors& b, bool cols,
+                                                           Scan& s) noexcept {
+  if (cols)
+    scan_float_impl<true>(a, b, s);
+  else
+    scan_float_impl<false>(a, b, s);
+}
+inline bool cpu_has_avx2() noexcept {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+#endif
+
+inline void scan_float(const Descriptors& a, const Descriptors& b, bool cols, Scan& s) noexcept {
+#ifdef IFS_DETAIL_AVX2_DISPATCH
+  if (cpu_has_avx2()) return scan_float_avx2(a, b, cols, s);
+#endif
+  scan_float_generic(a, b, cols, s);
 }
 
 }  // namespace detail
@@ -270,3 +355,4 @@ class BruteForceMatcher {
 
 #undef IFS_DETAIL_ALWAYS_INLINE
 #undef IFS_DETAIL_POPCNT_DISPATCH
+#undef IFS_DETAIL_AVX2_DISPATCH
