@@ -64,7 +64,12 @@ class PlaybackThread {
     std::packaged_task<void()> job(task);
     std::future<void> done = job.get_future();
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (stop_) {  // during static destruction, after the thread has ended: run it here
+        lock.unlock();
+        task();
+        return;
+      }
       jobs_.push_back(std::move(job));
     }
     wake_.notify_one();
