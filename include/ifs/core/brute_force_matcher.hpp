@@ -33,6 +33,13 @@ struct MatcherSettings {
 
 namespace detail {
 
+// The kernels are inlined into per-instruction-set entry points (see the dispatch below).
+#if defined(__GNUC__) || defined(__clang__)
+#define IFS_DETAIL_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define IFS_DETAIL_ALWAYS_INLINE inline
+#endif
+
 inline void check_matcher_settings(const MatcherSettings& s) {
   if (!(s.ratio > 0.0f)) throw InvalidArgument("MatcherSettings: ratio must be > 0");
   if (!(s.max_distance >= 0.0f)) throw InvalidArgument("MatcherSettings: max_distance must be >= 0");
@@ -54,7 +61,7 @@ inline void check_descriptor_pair(const Descriptors& a, const Descriptors& b) {
                           " vs " + std::to_string(b.cols) + ")");
 }
 
-inline int popcount64(std::uint64_t x) noexcept {
+IFS_DETAIL_ALWAYS_INLINE int popcount64(std::uint64_t x) noexcept {
 #if defined(__GNUC__) || defined(__clang__)
   return __builtin_popcountll(x);
 #else
@@ -102,12 +109,6 @@ struct Scan {
   }
 };
 
-// The kernels are inlined into per-instruction-set entry points (see the dispatch below).
-#if defined(__GNUC__) || defined(__clang__)
-#define IFS_DETAIL_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define IFS_DETAIL_ALWAYS_INLINE inline
-#endif
 // The binary scan with and without the POPCNT instruction: x86-64's baseline has none, and
 // the library call that replaces it is about 10x slower. Chosen once at run time.
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__) && !defined(__POPCNT__)
