@@ -4,13 +4,14 @@
 // ORB-1000 features, matching, RANSAC and selection, for IFS at N = 10, 30, 60 with the
 // brute-force matcher, IFS N = 30 with FLANN, and the consecutive selector as the peer.
 //
-//   ifs_bench_pipeline [DATA_DIR] [--frames N] [--repeat R] [--only NAME] [--json FILE]
+//   ifs_bench_pipeline [DATA_DIR] [--frames N] [--repeat R] [--only NAME] [--cv-threads T] [--json FILE]
 //
 // DATA_DIR holds 7scenes-seq/ (default: $IFS_DATA_DIR, else the configure-time IFS_DATA_DIR).
 // Each configuration runs in a child process of its own, so that its peak resident memory
 // (getrusage through wait4) is its own; resident memory is also sampled from /proc/self/statm
 // after every 250 frames to show that it does not grow with the sequence length. With
 // --repeat R the configurations run R times, interleaved, and the table shows the median.
+// --cv-threads T sets OpenCV's thread count in each run (default: OpenCV's own, all cores).
 // Prints a table and writes the figures as JSON (default bench_pipeline.json).
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -154,7 +155,7 @@ json run_config(const Config& c, const fs::path& seq, std::size_t frames) {
 }
 
 /// Runs `c` in a child process; its JSON comes back through a pipe, its peak RSS from wait4.
-json run_in_child(const Config& c, const fs::path& seq, std::size_t frames) {
+json run_in_child(const Config& c, const fs::path& seq, std::size_t frames, int cv_threads) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
   std::fflush(stdout);
@@ -165,6 +166,7 @@ json run_in_child(const Config& c, const fs::path& seq, std::size_t frames) {
     std::string out;
     int code = 0;
     try {
+      if (cv_threads > 0) cv::setNumThreads(cv_threads);
       out = run_config(c, seq, frames).dump();
     } catch (const std::exception& e) {
       out = json{{"error", e.what()}}.dump();
@@ -189,6 +191,10 @@ json run_in_child(const Config& c, const fs::path& seq, std::size_t frames) {
   json j = text.empty() ? json{{"error", "child produced no output"}} : json::parse(text);
   if (j.contains("error")) throw std::runtime_error(c.name + ": " + j["error"].get<std::string>());
   j["peak_rss_mb"] = double(ru.ru_maxrss) / 1024.0;  // kilobytes on Linux
+  // CPU time of the child (all its threads): less sensitive than wall time to other load.
+  const double cpu = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  j["cpu_s"] = cpu;
+  j["fps_per_cpu_s"] = double(j["frames"]) / cpu;
   return j;
 }
 
@@ -214,7 +220,7 @@ double median(std::vector<double> v) {
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr, "ifs_bench_pipeline: %s\nusage: ifs_bench_pipeline [DATA_DIR] [--frames N] [--repeat R] "
-                       "[--only NAME] [--json FILE]\n", why.c_str());
+                       "[--only NAME] [--cv-threads T] [--json FILE]\n", why.c_str());
   std::exit(2);
 }
 
@@ -224,6 +230,7 @@ int main(int argc, char** argv) {
   fs::path data = IFS_BENCH_DATA_DIR;
   if (const char* env = std::getenv("IFS_DATA_DIR"); env && *env) data = env;
   std::size_t frames = 1000, repeat = 1;
+  int cv_threads = 0;
   std::string only, json_path = "bench_pipeline.json";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -231,6 +238,7 @@ int main(int argc, char** argv) {
     if (a == "--frames" && v) frames = std::size_t(std::max(1L, std::atol(argv[++i])));
     else if (a == "--repeat" && v) repeat = std::size_t(std::max(1L, std::atol(argv[++i])));
     else if (a == "--only" && v) only = argv[++i];
+    else if (a == "--cv-threads" && v) cv_threads = std::max(1, std::atoi(argv[++i]));
     else if (a == "--json" && v) json_path = argv[++i];
     else if (!a.empty() && a[0] != '-') data = a;
     else usage("unexpected argument '" + a + "'");
@@ -261,12 +269,15 @@ int main(int argc, char** argv) {
     if (only.empty() || c.name == only) configs.push_back(c);
   if (configs.empty()) usage("no configuration named '" + only + "'");
 
-  std::vector<std::vector<json>> runs(configs.size());
+  // Rounds: every configuration once per round, the starting one rotating from round to round.
+  std::vector<std::vector<json>> runs(configs.size(), std::vector<json>(repeat));
   try {
     for (std::size_t r = 0; r < repeat; ++r)
-      for (std::size_t i = 0; i < configs.size(); ++i) {
-        runs[i].push_back(run_in_child(configs[i], seq, frames));
-        std::fprintf(stderr, "  round %zu %-16s %6.1f fps\n", r + 1, configs[i].name.c_str(), double(runs[i].back()["fps"]));
+      for (std::size_t k = 0; k < configs.size(); ++k) {
+        const std::size_t i = (k + r) % configs.size();
+        runs[i][r] = run_in_child(configs[i], seq, frames, cv_threads);
+        std::fprintf(stderr, "  round %zu %-16s %6.1f fps, %6.1f frames per CPU second\n", r + 1,
+                     configs[i].name.c_str(), double(runs[i][r]["fps"]), double(runs[i][r]["fps_per_cpu_s"]));
       }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ifs_bench_pipeline: %s\n", e.what());
@@ -274,9 +285,24 @@ int main(int argc, char** argv) {
   }
   machine["loadavg_end"] = loadavg();
 
+  // The peer: each run's fps relative to the consecutive selector's in the same round.
+  std::size_t peer = configs.size();
+  for (std::size_t i = 0; i < configs.size(); ++i)
+    if (configs[i].name == "consecutive-bf") peer = i;
+
   // The median run of each configuration (by end-to-end fps).
   json results = json::array();
   for (std::size_t i = 0; i < configs.size(); ++i) {
+    if (peer < configs.size()) {
+      std::vector<double> ratio, ratio_cpu;
+      for (std::size_t r = 0; r < repeat; ++r) {
+        ratio.push_back(double(runs[i][r]["fps"]) / double(runs[peer][r]["fps"]));
+        ratio_cpu.push_back(double(runs[i][r]["fps_per_cpu_s"]) / double(runs[peer][r]["fps_per_cpu_s"]));
+        runs[i][r]["fps_vs_consecutive_same_round"] = ratio.back();
+      }
+      for (auto& x : runs[i]) x["fps_vs_consecutive_median"] = median(ratio);
+      for (auto& x : runs[i]) x["fps_per_cpu_s_vs_consecutive_median"] = median(ratio_cpu);
+    }
     std::vector<json> rs = runs[i];
     std::sort(rs.begin(), rs.end(), [](const json& a, const json& b) { return double(a["fps"]) < double(b["fps"]); });
     json m = rs[rs.size() / 2];
@@ -286,25 +312,31 @@ int main(int argc, char** argv) {
     m["fps_min"] = *std::min_element(fps.begin(), fps.end());
     m["fps_max"] = *std::max_element(fps.begin(), fps.end());
     m["fps_all"] = fps;
+    std::vector<double> cpu_fps;
+    for (const auto& x : runs[i]) cpu_fps.push_back(x["fps_per_cpu_s"]);
+    m["fps_per_cpu_s_median"] = median(cpu_fps);
     results.push_back(m);
   }
-  const json* peer = nullptr;
-  for (const auto& r : results)
-    if (r["config"] == "consecutive-bf") peer = &r;
 
-  std::printf("\n%-15s %6s %7s | %6s %6s %6s %6s %6s %6s | %6s %5s %4s %7s %7s\n", "config", "fps", "x cons",
+  std::printf("\n%-15s %6s %6s %6s %6s | %6s %6s %6s %6s %6s %6s | %6s %5s %4s %7s %7s\n", "config", "fps", "x cons",
+              "fps/cpu", "x cons",
               "decode", "feat", "match", "ransac", "select", "other", "reg/f", "ms/rg", "kf", "ATE m", "peakMB");
   for (const auto& r : results) {
     const auto& ms = r["ms_per_frame"];
-    const double ratio = peer ? double(r["fps_median"]) / double((*peer)["fps_median"]) : 0.0;
-    std::printf("%-15s %6.1f %7.2f | %6.2f %6.2f %6.2f %6.2f %6.3f %6.2f | %6.2f %5.2f %4zu %7.4f %7.1f\n",
-                r["config"].get<std::string>().c_str(), double(r["fps_median"]), ratio, double(ms["decode"]),
+    const double ratio = r.contains("fps_vs_consecutive_median") ? double(r["fps_vs_consecutive_median"]) : 0.0;
+    const double ratio_cpu =
+        r.contains("fps_per_cpu_s_vs_consecutive_median") ? double(r["fps_per_cpu_s_vs_consecutive_median"]) : 0.0;
+    std::printf("%-15s %6.1f %6.2f %6.1f %6.2f | %6.2f %6.2f %6.2f %6.2f %6.3f %6.2f | %6.2f %5.2f %4zu %7.4f %7.1f\n",
+                r["config"].get<std::string>().c_str(), double(r["fps_median"]), ratio,
+                double(r["fps_per_cpu_s_median"]), ratio_cpu, double(ms["decode"]),
                 double(ms["features"]), double(ms["matching"]), double(ms["ransac"]), double(ms["selection"]),
                 double(ms["other"]), double(r["registrations_per_frame"]), double(r["ms_per_registration"]),
                 std::size_t(r["keyframes"]), r.contains("ate_rmse_m") ? double(r["ate_rmse_m"]) : -1.0,
                 double(r["peak_rss_mb"]));
   }
-  std::printf("(stage columns: ms per frame; reg/f: registrations per frame; ms/rg: matching + RANSAC per registration)\n");
+  std::printf("(fps: median over the rounds, end to end; x cons: median over the rounds of the ratio to consecutive-bf\n"
+              " in the same round; fps/cpu: frames per CPU second of the run's process; stage columns: ms per frame\n"
+              " of the median run; reg/f: registrations per frame; ms/rg: matching + RANSAC per registration)\n");
   std::printf("\nresident memory [MB] after k frames (/proc/self/statm):\n%-15s", "config");
   for (const auto& s : results.front()["rss_samples"]) std::printf(" %8zu", std::size_t(s["frames"]));
   std::printf(" %9s\n", "growth");
@@ -319,7 +351,8 @@ int main(int argc, char** argv) {
               machine["loadavg_end"].get<std::string>().c_str());
 
   json all = {{"benchmark", "ifs_bench_pipeline"}, {"data", seq.string()}, {"frames", frames},
-              {"repeat", repeat},                   {"machine", machine},  {"results", results}};
+              {"repeat", repeat},                   {"machine", machine},  {"results", results},
+              {"runs", runs},                       {"cv_threads_option", cv_threads}};
   std::ofstream out(json_path);
   out << all.dump(2) << '\n';
   if (!out) {
