@@ -28,9 +28,11 @@ struct ConvertArgs {
   bool raw_depth = false;
 };
 
+#ifndef IFS_HAVE_OPENNI2
 [[noreturn]] void no_openni2(const std::string& what) {
   throw std::runtime_error(what + ": this ifs was built without OpenNI2 (install libopenni2-dev and rebuild)");
 }
+#endif
 
 void run_convert(const ConvertArgs& a) {
   if (a.output.size() < 4 || a.output.substr(a.output.size() - 4) != ".oni")

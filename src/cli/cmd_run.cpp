@@ -44,16 +44,18 @@ struct RunArgs {
   std::string out_dir;
   SourceOptions source;
   std::string selector = "ifs";
-  std::size_t window = 30;
+  std::size_t window = PipelineSettings{}.window_size;
   std::string features = "orb";
-  int max_features = 1000;
-  std::string matcher = "flann";
-  float ratio = 0.8f;
+  int max_features = FeatureSettings{}.max_features;
+  float max_depth_step = FeatureSettings{}.max_depth_step;
+  std::string matcher = "bf";
+  float ratio = MatcherSettings{}.ratio;
   bool mutual = false;
-  double ransac_threshold_m = 0.04;
-  int ransac_iterations = 500;
-  int min_inliers = 12;
+  double ransac_threshold_m = RansacSettings{}.inlier_threshold_m;
+  int ransac_iterations = RansacSettings{}.max_iterations;
+  int min_inliers = RansacSettings{}.min_inliers;
   bool depth_weighted = false;
+  double robust_scale_m = 0.0;
   std::size_t selector_stride = 5;
   std::string keyframes_file;
   double sharpness_level = 1.0;
@@ -119,11 +121,13 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
   FeatureSettings fs_settings;
   fs_settings.type = parse_feature_type(a.features);
   fs_settings.max_features = a.max_features;
+  fs_settings.max_depth_step = a.max_depth_step;
   RansacSettings rs;
   rs.inlier_threshold_m = a.ransac_threshold_m;
   rs.max_iterations = a.ransac_iterations;
   rs.min_inliers = a.min_inliers;
   rs.depth_weighted_refit = a.depth_weighted;
+  rs.robust_scale_m = a.robust_scale_m;
   PipelineSettings ps;
   ps.window_size = a.window;
   ps.keep_keyframe_pixels = map != nullptr;
@@ -136,7 +140,9 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
     for (auto& k : o.keyframes) {
       if (map) map->add(k.frame, k.T_world_camera);
       rec.trajectory.push_back(k.frame.timestamp_s, k.T_world_camera);
-      k.frame = Frame{k.frame.index, k.frame.timestamp_s, {}, k.frame.color_order, {}, k.frame.intrinsics, nullptr};
+      k.frame.color = {};  // the pixels are fused: keep the record small
+      k.frame.depth = {};
+      k.frame.storage.reset();
       rec.keyframes.push_back(std::move(k));
     }
     rec.frames.insert(rec.frames.end(), o.frames.begin(), o.frames.end());
@@ -269,6 +275,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"window", a.window},
                      {"features", a.features},
                      {"max_features", a.max_features},
+                     {"max_depth_step", a.max_depth_step},
                      {"matcher", a.matcher},
                      {"ratio", a.ratio},
                      {"mutual", a.mutual},
@@ -276,6 +283,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"ransac_iterations", a.ransac_iterations},
                      {"min_inliers", a.min_inliers},
                      {"depth_weighted", a.depth_weighted},
+                     {"robust_scale_m", a.robust_scale_m},
                      {"selector_stride", a.selector_stride},
                      {"keyframes_file", a.keyframes_file},
                      {"sharpness_level", a.sharpness_level},
@@ -363,7 +371,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--window", a->window, "Window N: frames after the origin it may be registered to")->capture_default_str();
   cmd->add_option("--features", a->features, "orb | sift | akaze | brisk | surf (where OpenCV has it)")->capture_default_str();
   cmd->add_option("--max-features", a->max_features, "Keypoints per frame")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--matcher", a->matcher, "flann (LSH / KD-tree) | bf (brute force)")->capture_default_str();
+  cmd->add_option("--max-depth-step", a->max_depth_step,
+                 "Drop keypoints on depth edges: 3x3 depth spread above this fraction of z (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--matcher", a->matcher, "bf (brute force: fastest for binary descriptors) | flann (LSH / KD-tree)")->capture_default_str();
   cmd->add_option("--ratio", a->ratio, "Lowe's ratio test")->capture_default_str();
   cmd->add_flag("--mutual", a->mutual, "Keep only mutual nearest-neighbour matches");
   cmd->add_option("--ransac-threshold", a->ransac_threshold_m, "RANSAC inlier distance [m] (published: 0.03-0.065)")
@@ -372,6 +383,8 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--min-inliers", a->min_inliers, "Inliers for a valid registration")->capture_default_str();
   cmd->add_flag("--depth-weighted", a->depth_weighted, "Weight the least-squares refit by Kinect depth noise (z^2)");
+  cmd->add_option("--robust-scale", a->robust_scale_m, "Cauchy scale [m] of a reweighted refit on the inliers (0: off)")
+      ->capture_default_str();
   cmd->add_option("--selector-stride", a->selector_stride, "k of --selector stride")->capture_default_str();
   cmd->add_option("--keyframes", a->keyframes_file, "Frame indices for --selector manual, one per line");
   cmd->add_option("--sharpness-level", a->sharpness_level, "Factor on the window's mean sharpness (--selector sharpness)")

@@ -45,6 +45,10 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
                  "Camera intrinsics: 'fx,fy,cx,cy', a TUM camera name (fr1, fr2, fr3) or a file "
                  "holding fx fy cx cy")
       ->group("Input");
+  cmd.add_option("--color-intrinsics", o.color_intrinsics,
+                 "Color camera 'fx,fy,cx,cy' when color is not registered to depth (7-Scenes default: "
+                 "525,525,320,240), or 'registered'")
+      ->group("Input");
   cmd.add_option("--depth-scale", o.depth_scale, "Raw depth units per metre (TUM: 5000, mm: 1000)")
       ->check(CLI::PositiveNumber)
       ->group("Input");
@@ -102,6 +106,10 @@ std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceOp
     fo.intrinsics = parse_intrinsics(o.intrinsics);
     fo.fps = o.fps;
     fo.depth_scale = o.depth_scale;
+    if (o.color_intrinsics == "registered")
+      fo.color_intrinsics = PinholeIntrinsics{};
+    else if (!o.color_intrinsics.empty())
+      fo.color_intrinsics = parse_intrinsics(o.color_intrinsics);
     src = open_folder(input, fo);
   } else if (has_extension(input, ".oni")) {
 #ifdef IFS_HAVE_OPENNI2

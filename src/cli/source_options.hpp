@@ -25,6 +25,7 @@ struct SourceOptions {
   std::optional<double> fps;
   std::string intrinsics;  ///< "fx,fy,cx,cy", a TUM name (fr1|fr2|fr3) or a file
   std::optional<double> depth_scale;
+  std::string color_intrinsics;  ///< "fx,fy,cx,cy" of an unregistered color camera, or "registered"
   std::optional<std::string> gait_blur;  ///< set: apply gait blur; "" defaults or "FREQ_HZ,MAX_BLUR_PX"
 };
 

@@ -366,8 +366,16 @@ class ImageFolderSource final : public FrameSource {
       throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) +
                                     " but the intrinsics are for " + size_text(k_.width, k_.height));
     invalidate_saturated(depth);
-    return wrap(color, depth, mpu_, k_, f.index, f.timestamp_s, ColorOrder::kBGR);
+    Frame frame = wrap(color, depth, mpu_, k_, f.index, f.timestamp_s, ColorOrder::kBGR);
+    frame.color_intrinsics = color_k_;
+    if (frame.color_intrinsics.fx != 0.0 && frame.color_intrinsics.width == 0) {
+      frame.color_intrinsics.width = color.cols;
+      frame.color_intrinsics.height = color.rows;
+    }
+    return frame;
   }
+
+  void set_color_intrinsics(const PinholeIntrinsics& k) { color_k_ = k; }
 
   std::optional<std::size_t> size() const override { return files_.size(); }
   const Trajectory* ground_truth() const override { return gt_ ? &*gt_ : nullptr; }
@@ -378,6 +386,7 @@ class ImageFolderSource final : public FrameSource {
   std::string kind_;
   std::vector<FrameFiles> files_;
   PinholeIntrinsics k_;
+  PinholeIntrinsics color_k_;  // invalid: color registered to depth
   double mpu_;
   double fps_;
   std::optional<Trajectory> gt_;
@@ -506,7 +515,11 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
     // Else the 7-Scenes / KinectFusion depth camera default.
     k = k_file.empty() ? make_k(585.0, 585.0, 320.0, 240.0) : read_k_matrix_file(k_file);
   }
-  return std::make_unique<ImageFolderSource>("7scenes", std::move(files), k, 1.0 / scale, fps, std::move(gt));
+  auto src = std::make_unique<ImageFolderSource>("7scenes", std::move(files), k, 1.0 / scale, fps, std::move(gt));
+  // 7-Scenes frames are the raw, unregistered Kinect streams: the color camera has a wider
+  // field of view than the depth camera.
+  src->set_color_intrinsics(o.color_intrinsics ? *o.color_intrinsics : make_k(525.0, 525.0, 320.0, 240.0));
+  return src;
 }
 
 std::unique_ptr<FrameSource> open_tum(const std::string& folder, const FolderOptions& o) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // Feature extraction on real 7-Scenes frames.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -55,9 +56,20 @@ void expect_consistent(const FrameFeatures& f, const Frame& frame, const Feature
     const Eigen::Vector2f kp = f.keypoints[i];
     const int u = int(std::lround(kp.x())), v = int(std::lround(kp.y()));
     ASSERT_TRUE(u >= 0 && v >= 0 && u < frame.depth.width() && v < frame.depth.height()) << i;
-    const float z = frame.depth.at_m(u, v);
+    float z = frame.depth.at_m(u, v);
     ASSERT_GE(z, s.min_depth_m) << i;
     ASSERT_LE(z, s.max_depth_m) << i;
+    if (s.max_depth_step > 0.0f) {  // off a depth edge; the 3x3 median depth
+      std::vector<float> nb;
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) nb.push_back(frame.depth.at_m(u + du, v + dv));
+      std::sort(nb.begin(), nb.end());
+      ASSERT_GT(nb.front(), 0.0f) << i;
+      ASSERT_LE(nb.back() - nb.front(), s.max_depth_step * z) << i;
+      z = nb[4];
+      ASSERT_GE(z, s.min_depth_m) << i;
+      ASSERT_LE(z, s.max_depth_m) << i;
+    }
     const Eigen::Vector3d expected = frame.intrinsics.back_project(kp.x(), kp.y(), z);
     ASSERT_LT((f.points[i] - expected).norm(), 1e-9) << i;
   }
@@ -277,6 +289,20 @@ TEST(FeatureExtractor, DepthRangeFilters) {
     EXPECT_GE(p.z(), 1.0 - 1e-6);
     EXPECT_LE(p.z(), 2.0 + 1e-6);
   }
+}
+
+TEST(FeatureExtractor, KeypointsOnDepthEdgesAreDropped) {
+  // The real frame's depth with a step of 1 m at column 320: no kept keypoint near the step.
+  test::SevenScenesImages im = read_seven_scenes_images(0);
+  cv::Mat stepped = im.depth_mm.clone();
+  stepped.colRange(320, 640) += cv::Scalar(1000);
+  const Frame frame = frame_from_mats(im.color_bgr, stepped, ColorOrder::kBGR, seven_scenes_intrinsics(), 0);
+  FeatureSettings s;
+  const FrameFeatures on = FeatureExtractor(s).extract(frame);
+  for (const Eigen::Vector2f& kp : on.keypoints) EXPECT_GT(std::abs(std::lround(kp.x()) - 319.5), 1.0);
+  s.max_depth_step = 0.0f;  // off: nearest depth pixel, edges kept
+  const FrameFeatures off = FeatureExtractor(s).extract(frame);
+  EXPECT_GT(off.size(), on.size());
 }
 
 TEST(FeatureExtractor, DepthOfAnotherSizeIsScaled) {

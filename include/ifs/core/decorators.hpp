@@ -82,8 +82,10 @@ class DepthRangeSource : public SourceDecorator {
           px.depth_m(u, v) = (d >= min_m_ && d <= max_m_) ? d : 0.0f;
         }
     }
-    return make_owning_frame(std::move(px), f->color_order, f->depth.metres_per_unit, f->intrinsics, f->index,
-                             f->timestamp_s);
+    Frame out = make_owning_frame(std::move(px), f->color_order, f->depth.metres_per_unit, f->intrinsics, f->index,
+                                  f->timestamp_s);
+    out.color_intrinsics = f->color_intrinsics;
+    return out;
   }
 
  private:

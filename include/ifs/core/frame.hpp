@@ -44,10 +44,29 @@ struct Frame {
   ImageView<const std::uint8_t> color;  ///< 8-bit, 3 channels
   ColorOrder color_order = ColorOrder::kRGB;
   DepthView depth;
-  PinholeIntrinsics intrinsics;  ///< of the depth image (color is assumed registered to it)
+  PinholeIntrinsics intrinsics;  ///< of the depth image
+  /// Of the color image when it is not registered to the depth image (7-Scenes' raw Kinect
+  /// frames); invalid (the default) when color is registered to depth. Pixels map between the
+  /// two through the rays (the baseline between the cameras is ignored): color_to_depth_pixel.
+  PinholeIntrinsics color_intrinsics;
   std::shared_ptr<const void> storage;  ///< keeps the pixels alive; null for a non-owning frame
 
   bool owning() const noexcept { return storage != nullptr; }
+
+  bool color_registered() const noexcept { return !color_intrinsics.valid(); }
+
+  /// The depth-image pixel seen along the ray of color pixel (u, v).
+  Eigen::Vector2d color_to_depth_pixel(double u, double v) const noexcept {
+    if (color_registered()) return {u, v};
+    const auto& c = color_intrinsics;
+    return {intrinsics.cx + intrinsics.fx * (u - c.cx) / c.fx, intrinsics.cy + intrinsics.fy * (v - c.cy) / c.fy};
+  }
+  /// The color-image pixel seen along the ray of depth pixel (u, v).
+  Eigen::Vector2d depth_to_color_pixel(double u, double v) const noexcept {
+    if (color_registered()) return {u, v};
+    const auto& c = color_intrinsics;
+    return {c.cx + c.fx * (u - intrinsics.cx) / intrinsics.fx, c.cy + c.fy * (v - intrinsics.cy) / intrinsics.fy};
+  }
 };
 
 /// The owned pixels of a frame, kept alive through Frame::storage.
@@ -88,6 +107,7 @@ inline Frame to_owning(const Frame& f) {
     px.depth_m = Image<float>::copy_of(f.depth.metres);
   Frame out = make_owning_frame(std::move(px), f.color_order, f.depth.metres_per_unit, f.intrinsics,
                                 f.index, f.timestamp_s);
+  out.color_intrinsics = f.color_intrinsics;
   return out;
 }
 

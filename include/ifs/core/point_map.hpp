@@ -31,7 +31,7 @@ class VoxelMap {
   void add(const Frame& f, const Pose& T_world_camera, int pixel_step = 2, float max_depth_m = 4.0f) {
     if (f.depth.empty()) return;
     const int w = f.depth.width(), h = f.depth.height();
-    const bool has_color = !f.color.empty() && f.color.width == w && f.color.height == h;
+    const bool has_color = !f.color.empty() && (!f.color_registered() || (f.color.width == w && f.color.height == h));
     const bool bgr = f.color_order == ColorOrder::kBGR;
     for (int v = 0; v < h; v += pixel_step)
       for (int u = 0; u < w; u += pixel_step) {
@@ -40,8 +40,10 @@ class VoxelMap {
         const Eigen::Vector3d p = T_world_camera * f.intrinsics.back_project(u, v, d);
         Cell& c = cells_[key(p)];
         c.sum += p;
-        if (has_color) {
-          const std::uint8_t* px = &f.color(u, v);
+        const Eigen::Vector2d cp = f.depth_to_color_pixel(u, v);
+        const int cu = int(std::lround(cp.x())), cv = int(std::lround(cp.y()));
+        if (has_color && cu >= 0 && cv >= 0 && cu < f.color.width && cv < f.color.height) {
+          const std::uint8_t* px = &f.color(cu, cv);
           c.rgb += Eigen::Vector3d(px[bgr ? 2 : 0], px[1], px[bgr ? 0 : 2]);
         } else {
           c.rgb += Eigen::Vector3d(128, 128, 128);

@@ -35,6 +35,11 @@ struct RansacSettings {
   /// (Khoshelham and Elberink 2012): w = 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2).
   bool depth_weighted_refit = false;
   double depth_noise_m_per_m2 = 0.0015;
+  /// After the least-squares refit, iteratively reweighted SVD refits on the same inliers with
+  /// Cauchy weights w = 1 / (1 + (r / robust_scale_m)^2): the inlier set (and count) stays the
+  /// one the threshold defines, but residuals near the threshold pull less. 0 turns it off.
+  double robust_scale_m = 0.0;
+  int robust_rounds = 5;
   std::uint64_t seed = 0x1f5eedULL;  ///< each estimate() starts from this seed: same input, same output
 };
 
@@ -125,6 +130,19 @@ class RansacSvdEstimator {
       const bool same = next == inl;
       inl = std::move(next);
       if (same) break;
+    }
+    if (settings.robust_scale_m > 0.0 && inl.size() >= 3) {
+      const double s2 = settings.robust_scale_m * settings.robust_scale_m;
+      std::vector<double> w(c.size(), 0.0);
+      for (int round = 0; round < settings.robust_rounds; ++round) {
+        for (int i : inl) {
+          const double r2 = (c.origin[std::size_t(i)] - T * c.candidate[std::size_t(i)]).squaredNorm();
+          w[std::size_t(i)] = (weights.empty() ? 1.0 : weights[std::size_t(i)]) / (1.0 + r2 / s2);
+        }
+        const auto refit = fit_rigid(c, &inl, &w);
+        if (!refit) break;
+        T = *refit;
+      }
     }
     r.T_origin_candidate = T;
     r.inliers = int(inl.size());

@@ -40,6 +40,10 @@ struct FeatureSettings {
   /// invalid, are dropped. 0 < min_depth_m <= max_depth_m.
   float min_depth_m = 0.1f;
   float max_depth_m = 8.0f;
+  /// Keypoints on a depth edge are dropped: those whose 3x3 depth neighbourhood has a hole or
+  /// spans more than max_depth_step * z (their depth is ambiguous); the others take the
+  /// neighbourhood's median depth. 0 turns the check off (nearest depth pixel).
+  float max_depth_step = 0.05f;
   /// Fill FrameFeatures::sharpness (see image_sharpness); else it stays 0.
   bool compute_sharpness = true;
 

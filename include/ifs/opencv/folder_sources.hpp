@@ -39,6 +39,10 @@ namespace ifs {
 struct FolderOptions {
   /// Overrides any intrinsics file or default. Width/height 0: take the image size.
   std::optional<PinholeIntrinsics> intrinsics;
+  /// Intrinsics of the color camera when its images are not registered to depth. 7-Scenes
+  /// default: fx = fy = 525, cx = 320, cy = 240 (the Kinect v1 color camera, the approximation
+  /// used with 7-Scenes); an invalid value (fx = 0) declares color registered to depth.
+  std::optional<PinholeIntrinsics> color_intrinsics;
   /// Frame rate for index-based timestamps (7-Scenes, pose lists; default 30 Hz). For TUM it
   /// only sets the value fps() reports (default: measured from the timestamps).
   std::optional<double> fps;
