@@ -15,12 +15,10 @@
 // --last pick frame positions (0-based, inclusive) through ifs::RangeSource. Prints a summary
 // and, when the data set has ground truth, the ATE of the keyframe trajectory against it.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <memory>
-#include <numeric>
 #include <string>
 #include <vector>
 
