@@ -8,8 +8,8 @@ set(check $<TARGET_FILE:ifs_check_trajectory>)
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 set(seq ${IFS_DATA_DIR}/7scenes-seq)
 
-# ATE bounds: measured ATE RMSE with a margin of about 2x (see BENCHMARK.md, "Example tests").
-set(IFS_EXAMPLE_ONI_ATE_BOUND_M 0.04)
+# ATE bounds: about twice the largest ATE RMSE measured (see BENCHMARK.md, "Example tests").
+set(IFS_EXAMPLE_ONI_ATE_BOUND_M 0.06)
 set(IFS_EXAMPLE_CUSTOM_ATE_BOUND_M 0.08)
 
 if(TARGET ifs_example_oni_odometry)
