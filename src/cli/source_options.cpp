@@ -54,7 +54,7 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
       ->group("Input");
   cmd.add_option("--gait-blur", o.gait_blur,
                  "Synthetic gait motion blur on color: sharp at the roll inflection points, most blurred "
-                 "midway. Without a value: 1 Hz, 24 px; or FREQ_HZ,MAX_BLUR_PX")
+                 "midway. Without a value: 1.5 Hz, 40 px; or FREQ_HZ,MAX_BLUR_PX")
       ->expected(0, 1)
       ->group("Input");
 }

@@ -24,9 +24,12 @@ struct GaitBlurSettings {
     kLinear,  ///< a straight kernel along direction_deg
   };
   Kind kind = Kind::kLinear;
-  double frequency_hz = 1.0;  ///< roll oscillations per second (a trot: about one per stride)
-  double max_blur_px = 24.0;  ///< blur length midway between inflection points [px]; for kRoll,
-                              ///< at the image corners (less towards the centre)
+  /// Roll oscillations per second: a trotting dog rolls the harness about once per stride.
+  double frequency_hz = 1.5;
+  /// Blur length midway between inflection points [px]; 40 px is about 3.6 deg of roll during a
+  /// 33 ms exposure at the Kinect's 57 deg over 640 px (a roll rate near 110 deg/s). For kRoll,
+  /// the length at the image corners (less towards the centre).
+  double max_blur_px = 40.0;
   double direction_deg = 0.0; ///< kLinear: blur direction in the image (0: horizontal)
   double phase_rad = 0.0;     ///< gait phase at t = 0
   double sharp_below_px = 1.0;///< blur shorter than this is not applied (a sharp frame)
@@ -42,6 +45,43 @@ struct GaitBlurSettings {
 /// (fractional lengths weight the two end taps). Pixels beyond the border are clamped.
 inline Image<std::uint8_t> directional_blur(ImageView<const std::uint8_t> in, double length_px, double direction_deg) {
   Image<std::uint8_t> out(in.width, in.height, in.channels);
+  if (direction_deg == 0.0 && length_px >= 1.0) {
+    // Horizontal: a running sum along each row, the same kernel as the general path below.
+    const int taps = int(std::ceil(length_px));
+    const double frac = length_px - std::floor(length_px);
+    const float end_w = (taps > 1 && frac > 1e-9) ? float(0.5 * (1.0 + frac)) : 1.0f;
+    const float wsum = taps > 1 ? float(taps - 2) + 2.0f * end_w : 1.0f;
+    const int c = in.channels, w = in.width;
+    std::vector<float> sums(std::size_t(w) + 1);
+    for (int v = 0; v < in.height; ++v) {
+      const std::uint8_t* row = in.row(v);
+      for (int ch = 0; ch < c; ++ch) {
+        // sums[i] = sum of row[0..i-1] (clamped reads are added per pixel below)
+        sums[0] = 0.0f;
+        for (int u = 0; u < w; ++u) sums[std::size_t(u) + 1] = sums[std::size_t(u)] + row[u * c + ch];
+        auto px = [&](int u) { return float(row[std::clamp(u, 0, w - 1) * c + ch]); };
+        auto range = [&](int a, int b) {  // sum of clamped pixels a..b inclusive
+          float s = 0.0f;
+          if (a < 0) s += float(std::min(b, -1) - a + 1) * px(0), a = 0;
+          if (b > w - 1) s += float(b - std::max(a, w) + 1) * px(w - 1), b = w - 1;
+          if (a <= b) s += sums[std::size_t(b) + 1] - sums[std::size_t(a)];
+          return s;
+        };
+        for (int u = 0; u < w; ++u) {
+          // Taps k = 0..taps-1 sit at offsets k - taps / 2 (integer division).
+          const int first = -(taps / 2), last = first + taps - 1;
+          float acc;
+          if (taps == 1) {
+            acc = px(u + first);
+          } else {
+            acc = range(u + first + 1, u + last - 1) + end_w * (px(u + first) + px(u + last));
+          }
+          out(u, v, ch) = std::uint8_t(std::lround(std::clamp(acc / wsum, 0.0f, 255.0f)));
+        }
+      }
+    }
+    return out;
+  }
   const int taps = std::max(1, int(std::ceil(length_px)));
   const double dir = direction_deg * 3.14159265358979323846 / 180.0;
   const double dx = std::cos(dir), dy = std::sin(dir);
@@ -49,7 +89,7 @@ inline Image<std::uint8_t> directional_blur(ImageView<const std::uint8_t> in, do
   std::vector<int> ox(ntaps), oy(ntaps);
   std::vector<float> wt(ntaps, 1.0f);
   for (int k = 0; k < taps; ++k) {
-    const double s = (k + 0.5) - taps / 2.0;  // taps centred on the pixel
+    const double s = double(k - taps / 2);  // consecutive taps, centred on the pixel
     ox[std::size_t(k)] = int(std::lround(s * dx));
     oy[std::size_t(k)] = int(std::lround(s * dy));
   }
