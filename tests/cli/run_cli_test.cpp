@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// `ifs run`: its outputs on real data, and what it says about input it cannot track.
+#include <filesystem>
+#include <fstream>
+#include <cstdio>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <ifs/core/tum_io.hpp>
+
+#include "cli/cli_runner.hpp"
+
+namespace ifs::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::size_t count_lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) n += !line.empty();
+  return n;
+}
+
+TEST(RunCli, WritesEveryOutputOnARealRange) {
+  const fs::path out = scratch("run-outputs");
+  const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 59 --out " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames 60"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ATE RMSE"), std::string::npos) << r.out;
+
+  const Trajectory t = read_tum((out / "trajectory.tum").string());
+  EXPECT_GE(t.size(), 3u);
+  EXPECT_LT(t.size(), 60u);
+  EXPECT_EQ(count_lines(out / "keyframes.txt"), t.size() + 1);  // + header
+  EXPECT_EQ(count_lines(out / "frames.csv"), 61u);
+  EXPECT_GE(count_lines(out / "windows.csv"), t.size());
+
+  std::ifstream js(out / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["counts"]["frames"], 60);
+  EXPECT_EQ(j["counts"]["keyframes"], t.size());
+  EXPECT_EQ(j["parameters"]["selector"], "ifs");
+  EXPECT_EQ(j["parameters"]["window"], 30);
+  EXPECT_TRUE(j["ate"]["rmse_m"].is_number());
+  EXPECT_LT(double(j["ate"]["rmse_m"]), 0.05);
+  for (const char* k : {"decode_s", "features_s", "matching_s", "ransac_s", "selection_s", "total_s"})
+    EXPECT_TRUE(j["times"][k].is_number()) << k;
+
+  std::ifstream ply(out / "map.ply", std::ios::binary);
+  std::string magic;
+  std::getline(ply, magic);
+  EXPECT_EQ(magic, "ply");
+  EXPECT_GT(j["counts"]["map_points"], 1000);
+}
+
+TEST(RunCli, SameInputSameOutput) {
+  const fs::path a = scratch("run-det-a"), b = scratch("run-det-b");
+  const std::string args = " --last 39 --no-map --quiet --selector ifs";
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --out " + q(a)).exit_code, 0);
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --out " + q(b)).exit_code, 0);
+  EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum"));
+  EXPECT_EQ(slurp(a / "windows.csv"), slurp(b / "windows.csv"));
+}
+
+TEST(RunCli, AWindowLargerThanTheSequenceStillRuns) {
+  const fs::path out = scratch("run-big-window");
+  const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 9 --window 100 --no-map --out " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(read_tum((out / "trajectory.tum").string()).size(), 2u);
+}
+
+// A 7-Scenes folder of `n` frames whose color is uniform or whose depth is all invalid.
+fs::path broken_folder(const std::string& name, bool uniform_color, bool no_depth, int n = 8) {
+  const fs::path dir = scratch(name);
+  fs::copy_file(data("7scenes-seq/camera-intrinsics.txt"), dir / "camera-intrinsics.txt");
+  for (int i = 0; i < n; ++i) {
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "frame-%06d", i);
+    cv::Mat color = cv::imread((data("7scenes-seq") / (std::string(stem) + ".color.jpg")).string(), cv::IMREAD_COLOR);
+    cv::Mat depth = cv::imread((data("7scenes-seq") / (std::string(stem) + ".depth.png")).string(), cv::IMREAD_ANYDEPTH);
+    if (uniform_color) color.setTo(cv::Scalar(90, 120, 150));
+    if (no_depth) depth.setTo(0);
+    cv::imwrite((dir / (std::string(stem) + ".color.png")).string(), color);
+    cv::imwrite((dir / (std::string(stem) + ".depth.png")).string(), depth);
+  }
+  return dir;
+}
+
+TEST(RunCli, TexturelessFramesAreAnErrorNotATrajectory) {
+  const fs::path in = broken_folder("run-textureless", true, false);
+  const CliResult r = run_ifs("run " + q(in) + " --no-map --out " + q(scratch("run-textureless-out")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(in.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no frame could start a trajectory"), std::string::npos) << r.err;
+}
+
+TEST(RunCli, AllInvalidDepthIsAnErrorNotATrajectory) {
+  const fs::path in = broken_folder("run-nodepth", false, true);
+  const CliResult r = run_ifs("run " + q(in) + " --no-map --out " + q(scratch("run-nodepth-out")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no frame could start a trajectory"), std::string::npos) << r.err;
+}
+
+TEST(RunCli, BadOptionsAreRejectedClearly) {
+  const fs::path out = scratch("run-bad-options");
+  const std::string in = q(data("7scenes-seq"));
+  CliResult r = run_ifs("run " + in + " --selector nonsense --out " + q(out));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--selector 'nonsense'"), std::string::npos) << r.err;
+  r = run_ifs("run " + in + " --features surf --out " + q(out));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("SURF"), std::string::npos) << r.err;
+  r = run_ifs("run " + in + " --selector manual --out " + q(out));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--keyframes"), std::string::npos) << r.err;
+  r = run_ifs("run " + in + " --gait-blur 1,x --out " + q(out));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--gait-blur '1,x'"), std::string::npos) << r.err;
+  r = run_ifs("run /nonexistent/folder --out " + q(out));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/folder: no such file or folder"), std::string::npos) << r.err;
+}
+
+TEST(RunCli, ManualKeyframesFromAFile) {
+  const fs::path out = scratch("run-manual");
+  {
+    std::ofstream list(out / "keyframes.list");
+    list << "# hand-picked\n0\n8\n16\n24\n";
+  }
+  const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 29 --no-map --selector manual --keyframes " +
+                              q(out / "keyframes.list") + " --out " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Trajectory t = read_tum((out / "trajectory.tum").string());
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_NEAR(t[3].timestamp_s, 24.0 / 30.0, 1e-6);
+  std::ofstream bad(out / "bad.list");
+  bad << "0\nseven\n";
+  bad.close();
+  const CliResult e = run_ifs("run " + q(data("7scenes-seq")) + " --selector manual --keyframes " + q(out / "bad.list") +
+                              " --out " + q(out));
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("bad.list:2:"), std::string::npos) << e.err;
+}
+
+}  // namespace
+}  // namespace ifs::test
