@@ -14,5 +14,6 @@ void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 
 }  // namespace ifs::cli

@@ -20,6 +20,7 @@ constexpr AddCommand kCommands[] = {
     ifs::cli::add_info_command,
     ifs::cli::add_convert_command,
     ifs::cli::add_record_command,
+    ifs::cli::add_eval_command,
 };
 
 }  // namespace

@@ -1,0 +1,339 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// `ifs eval ape|rpe GT EST` and `ifs eval waypoints WAYPOINTS EST`: trajectory metrics
+// (definitions in ifs/core/metrics.hpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <ifs/core/error.hpp>
+#include <ifs/core/metrics.hpp>
+#include <ifs/core/redwood_log.hpp>
+#include <ifs/core/tum_io.hpp>
+
+#include "commands.hpp"
+
+namespace ifs::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommonArgs {
+  std::string gt, est;
+  std::string assoc = "tum";
+  double max_diff_s = -1.0;
+  double offset_s = 0.0;
+  double fps = 30.0;
+  bool scale = false, no_align = false, align_origin = false;
+  bool json = false;
+  std::string save_aligned, plot;
+};
+
+struct RpeArgs : CommonArgs {
+  double delta = 1.0;
+  std::string unit = "frames";
+};
+
+// ---- ground-truth readers ---------------------------------------------------------------
+
+/// A 7-Scenes pose folder: frame-N.pose.txt, timestamp N / fps. Images are not opened.
+Trajectory read_7scenes_poses(const std::string& folder, double fps) {
+  static const std::regex re(R"(frame-(\d+)\.pose\.txt)");
+  std::map<long, std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && std::regex_match(name, m, re)) files[std::stol(m[1].str())] = entry.path().string();
+  }
+  if (files.empty()) throw InputError(folder, "no frame-NNNNNN.pose.txt pose files in the folder");
+  Trajectory t;
+  for (const auto& [index, path] : files) t.push_back(double(index) / fps, read_pose_matrix(path));
+  return t;
+}
+
+Trajectory read_ground_truth(const std::string& path, double fps) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) throw InvalidArgument("--fps must be > 0");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return read_7scenes_poses(path, fps);
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file or folder");
+  if (fs::path(path).extension() == ".log") return read_redwood_log(path, fps);
+  return read_tum(path);
+}
+
+Trajectory read_estimate(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file");
+  return read_tum(path);
+}
+
+EvalOptions make_options(const CommonArgs& a) {
+  EvalOptions o;
+  if (a.assoc == "tum")
+    o.association = Association::kTum;
+  else if (a.assoc == "nearest")
+    o.association = Association::kNearest;
+  else
+    throw InvalidArgument("--assoc must be 'tum' or 'nearest', not '" + a.assoc + "'");
+  o.max_diff_s = a.max_diff_s;
+  if (a.max_diff_s != -1.0 && !(a.max_diff_s >= 0.0)) throw InvalidArgument("--max-diff must be >= 0");
+  o.offset_s = a.offset_s;
+  if (int(a.scale) + int(a.no_align) + int(a.align_origin) > 1)
+    throw InvalidArgument("--scale, --no-align and --align-origin exclude each other");
+  o.align = a.no_align ? AlignMode::kNone : a.scale ? AlignMode::kSim3 : a.align_origin ? AlignMode::kOrigin
+                                                                                        : AlignMode::kSE3;
+  o.gt_name = a.gt;
+  o.est_name = a.est;
+  return o;
+}
+
+const char* align_name(AlignMode m) {
+  switch (m) {
+    case AlignMode::kNone: return "none";
+    case AlignMode::kSE3: return "se3";
+    case AlignMode::kSim3: return "sim3";
+    case AlignMode::kOrigin: return "origin";
+  }
+  return "?";
+}
+
+nlohmann::json stats_json(const ErrorStats& s) {
+  return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"std", s.std},
+          {"min", s.min},   {"max", s.max},   {"sse", s.sse},       {"pairs", s.pairs}};
+}
+
+/// Top level: translation statistics by name, rotation under "rotation_deg".
+nlohmann::json result_json(const ErrorStats& t, const ErrorStats* r_deg, const Similarity& sim, AlignMode mode) {
+  nlohmann::json j = stats_json(t);
+  if (r_deg) {
+    j["rotation_deg"] = stats_json(*r_deg);
+    j["rotation_deg"].erase("pairs");
+  }
+  j["alignment"] = {{"mode", align_name(mode)}, {"scale", sim.scale}, {"t", {sim.t.x(), sim.t.y(), sim.t.z()}}};
+  return j;
+}
+
+void print_stats(const char* title, const ErrorStats& s, const char* unit) {
+  std::printf("%s [%s]\n", title, unit);
+  std::printf("  rmse   %.6f\n  mean   %.6f\n  median %.6f\n  std    %.6f\n  min    %.6f\n  max    %.6f\n  sse    %.6f\n",
+              s.rmse, s.mean, s.median, s.std, s.min, s.max, s.sse);
+}
+
+// ---- SVG plot ----------------------------------------------------------------------------
+
+/// Top view (the two axes along which the ground truth extends most) of ground truth and aligned
+/// estimate, and below it the error along the trajectory.
+void write_svg(const std::string& path, const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& est,
+               const std::vector<double>& err, const std::string& err_label) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot open for writing");
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+  for (const auto* v : {&gt, &est})
+    for (const auto& p : *v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  Eigen::Vector3d ext = Eigen::Vector3d::Zero();
+  for (const auto& p : gt) ext = ext.cwiseMax((p - gt.front()).cwiseAbs());
+  int ax[3] = {0, 1, 2};
+  std::sort(ax, ax + 3, [&](int a, int b) { return ext(a) > ext(b); });
+  const int u = std::min(ax[0], ax[1]), v = std::max(ax[0], ax[1]);
+  const double W = 600, H = 600, M = 40, SH = 160;
+  const double span = std::max({hi(u) - lo(u), hi(v) - lo(v), 1e-9});
+  auto X = [&](const Eigen::Vector3d& p) { return M + (p(u) - lo(u)) / span * (W - 2 * M); };
+  auto Y = [&](const Eigen::Vector3d& p) { return H - M - (p(v) - lo(v)) / span * (H - 2 * M); };
+  const char* names = "xyz";
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H + SH << "\" viewBox=\"0 0 "
+      << W << ' ' << H + SH << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  out << "<text x=\"" << M << "\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\">top view (" << names[u] << ", "
+      << names[v] << ") [m], span " << span << " m: ground truth (black), aligned estimate (red)</text>\n";
+  auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, const char* color) {
+    out << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\" points=\"";
+    for (const auto& p : pts) out << X(p) << ',' << Y(p) << ' ';
+    out << "\"/>\n";
+  };
+  polyline(gt, "black");
+  polyline(est, "red");
+  // Error strip.
+  const double top = H + 10, bottom = H + SH - 25;
+  const double emax = err.empty() ? 1.0 : std::max(*std::max_element(err.begin(), err.end()), 1e-12);
+  out << "<rect x=\"" << M << "\" y=\"" << top << "\" width=\"" << W - 2 * M << "\" height=\"" << bottom - top
+      << "\" fill=\"none\" stroke=\"gray\"/>\n";
+  out << "<polyline fill=\"none\" stroke=\"blue\" stroke-width=\"1\" points=\"";
+  for (std::size_t k = 0; k < err.size(); ++k) {
+    const double x = M + (err.size() > 1 ? double(k) / double(err.size() - 1) : 0.0) * (W - 2 * M);
+    out << x << ',' << bottom - err[k] / emax * (bottom - top) << ' ';
+  }
+  out << "\"/>\n<text x=\"" << M << "\" y=\"" << H + SH - 8 << "\" font-family=\"sans-serif\" font-size=\"12\">"
+      << err_label << " along the trajectory, max " << emax << "</text>\n</svg>\n";
+  if (!out) throw InputError(path, "write failed");
+}
+
+std::vector<Eigen::Vector3d> positions(const std::vector<Pose>& poses) {
+  std::vector<Eigen::Vector3d> p;
+  for (const auto& T : poses) p.push_back(T.translation());
+  return p;
+}
+
+void save_outputs(const CommonArgs& a, const Trajectory& est, const AlignedPairs& d, const std::vector<double>& err,
+                  const std::string& label) {
+  if (!a.save_aligned.empty()) write_tum(a.save_aligned, apply_alignment(est, d.alignment));
+  if (!a.plot.empty()) write_svg(a.plot, positions(d.gt), positions(d.est_aligned), err, label);
+}
+
+// ---- subcommands -------------------------------------------------------------------------
+
+void run_ape(const CommonArgs& a) {
+  const EvalOptions o = make_options(a);
+  const Trajectory gt = read_ground_truth(a.gt, a.fps);
+  const Trajectory est = read_estimate(a.est);
+  const ApeResult r = absolute_pose_error(gt, est, o);
+  save_outputs(a, est, r.data, r.errors_m, "translation error [m]");
+  if (a.json) {
+    nlohmann::json j = result_json(r.translation, &r.rotation_deg, r.data.alignment, o.align);
+    j["metric"] = "ape";
+    j["association"] = a.assoc;
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("APE: %zu pairs (%s association), alignment %s, scale %.6f\n", r.translation.pairs, a.assoc.c_str(),
+              align_name(o.align), r.data.alignment.scale);
+  print_stats("translation", r.translation, "m");
+  print_stats("rotation", r.rotation_deg, "deg");
+}
+
+DeltaUnit parse_unit(const std::string& u) {
+  if (u == "frames" || u == "f") return DeltaUnit::kFrames;
+  if (u == "s") return DeltaUnit::kSeconds;
+  if (u == "m") return DeltaUnit::kMetres;
+  if (u == "deg") return DeltaUnit::kDegrees;
+  throw InvalidArgument("--unit must be frames, s, m or deg, not '" + u + "'");
+}
+
+void run_rpe(const RpeArgs& a) {
+  RpeOptions o;
+  static_cast<EvalOptions&>(o) = make_options(a);
+  o.delta = a.delta;
+  o.unit = parse_unit(a.unit);
+  if (!(a.delta > 0.0)) throw InvalidArgument("--delta must be > 0");
+  const Trajectory gt = read_ground_truth(a.gt, a.fps);
+  const Trajectory est = read_estimate(a.est);
+  const RpeResult r = relative_pose_error(gt, est, o);
+  save_outputs(a, est, r.data, r.errors_m, "relative translation error [m]");
+  if (a.json) {
+    nlohmann::json j = result_json(r.translation, &r.rotation_deg, r.data.alignment, o.align);
+    j["metric"] = "rpe";
+    j["association"] = a.assoc;
+    j["delta"] = a.delta;
+    j["unit"] = a.unit;
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("RPE: %zu pose pairs, delta %g %s, %zu associated poses (%s association), alignment %s\n",
+              r.translation.pairs, a.delta, a.unit.c_str(), r.data.pairs.size(), a.assoc.c_str(), align_name(o.align));
+  print_stats("translation", r.translation, "m");
+  print_stats("rotation", r.rotation_deg, "deg");
+}
+
+std::vector<Waypoint> read_waypoints(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open waypoint file");
+  std::vector<Waypoint> w;
+  std::string line;
+  std::size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const auto f = detail::split_fields(line);
+    if (f.size() != 4) throw InputError(path, "expected 'frame_index x y z', found " + std::to_string(f.size()) + " fields", lineno);
+    double v[4];
+    for (int k = 0; k < 4; ++k)
+      if (!detail::parse_double(f[std::size_t(k)], v[k]))
+        throw InputError(path, "field " + std::to_string(k + 1) + " is not a number: '" + f[std::size_t(k)] + "'", lineno);
+    if (v[0] < 0 || v[0] != std::floor(v[0])) throw InputError(path, "frame index is not a whole number >= 0", lineno);
+    w.push_back({long(v[0]), {v[1], v[2], v[3]}});
+  }
+  if (w.empty()) throw InputError(path, "no waypoints");
+  return w;
+}
+
+void run_waypoints(const CommonArgs& a) {
+  const EvalOptions o = make_options(a);
+  const auto wp = read_waypoints(a.gt);
+  const Trajectory est = read_estimate(a.est);
+  const WaypointResult r = waypoint_error(wp, est, a.fps, o.align, a.est);
+  if (!a.save_aligned.empty()) write_tum(a.save_aligned, apply_alignment(est, r.alignment));
+  if (!a.plot.empty()) write_svg(a.plot, r.waypoint_m, r.estimate_aligned_m, r.errors_m, "waypoint error [m]");
+  if (a.json) {
+    nlohmann::json j = result_json(r.translation, nullptr, r.alignment, o.align);
+    j["metric"] = "waypoints";
+    j["waypoints"] = wp.size();
+    j["unmatched"] = r.unmatched;
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("waypoints: %zu of %zu matched, alignment %s, scale %.6f\n", r.matched.size(), wp.size(),
+              align_name(o.align), r.alignment.scale);
+  print_stats("position error", r.translation, "m");
+}
+
+void add_common(CLI::App& cmd, CommonArgs& a, const std::string& first, const std::string& first_help,
+                bool association) {
+  cmd.add_option(first, a.gt, first_help)->required();
+  cmd.add_option("EST", a.est, "Estimated trajectory (TUM file)")->required();
+  if (association) {
+    cmd.add_option("--assoc", a.assoc,
+                   "Timestamp association: 'tum' (associate.py: pairs below --max-diff, greedy one-to-one by "
+                   "difference) or 'nearest' (evo: each stamp of the shorter trajectory to the nearest of the other)")
+        ->capture_default_str();
+    cmd.add_option("--max-diff", a.max_diff_s, "Association window [s] (default 0.02 for tum, 0.01 for nearest)");
+    cmd.add_option("--offset", a.offset_s, "Time offset added to the estimate's stamps [s]")->capture_default_str();
+  }
+  cmd.add_option("--fps", a.fps, "Frame rate for index-based timestamps (7-Scenes folder, .log, waypoints)")
+      ->capture_default_str();
+  cmd.add_flag("--scale", a.scale, "Sim(3) alignment (Umeyama with scale)");
+  cmd.add_flag("--no-align", a.no_align, "No alignment");
+  cmd.add_flag("--align-origin", a.align_origin, "Align the first associated poses");
+  cmd.add_flag("--json", a.json, "Print the figures as JSON");
+  cmd.add_option("--save-aligned", a.save_aligned, "Write the aligned estimate (TUM)");
+  cmd.add_option("--plot", a.plot, "Write an SVG plot: top view and error along the trajectory");
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  CLI::App* eval = app.add_subcommand("eval", "Trajectory metrics: APE, RPE, waypoint error");
+  eval->require_subcommand(1);
+  const std::string gt_help = "Ground truth: TUM file, 7-Scenes folder (frame-N.pose.txt) or Redwood .log";
+
+  auto ape = std::make_shared<CommonArgs>();
+  CLI::App* c = eval->add_subcommand("ape", "Absolute pose error (translation and rotation), TUM evaluate_ate / evo_ape");
+  add_common(*c, *ape, "GT", gt_help, true);
+  c->callback([ape] { run_ape(*ape); });
+
+  auto rpe = std::make_shared<RpeArgs>();
+  c = eval->add_subcommand("rpe", "Relative pose error, E = (Q_i^-1 Q_j)^-1 (P_i^-1 P_j)");
+  add_common(*c, *rpe, "GT", gt_help, true);
+  c->add_option("--delta", rpe->delta, "Pair distance, in --unit")->capture_default_str();
+  c->add_option("--unit", rpe->unit, "Unit of --delta: frames, s (TUM evaluate_rpe), m (ground-truth path), deg")
+      ->capture_default_str();
+  c->callback([rpe] { run_rpe(*rpe); });
+
+  auto wp = std::make_shared<CommonArgs>();
+  c = eval->add_subcommand("waypoints", "Error at known positions: WAYPOINTS lines 'frame_index x y z'");
+  add_common(*c, *wp, "WAYPOINTS", "Waypoint file: 'frame_index x y z' per line, '#' comments", false);
+  c->callback([wp] { run_waypoints(*wp); });
+}
+
+}  // namespace ifs::cli
