@@ -4,7 +4,9 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <deque>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -62,6 +64,7 @@ struct RunArgs {
   double voxel_m = 0.02;
   bool no_map = false;
   bool quiet = false;
+  bool full_matrix = false;
 };
 
 /// Everything a run produced, written to the output folder at the end.
@@ -71,6 +74,7 @@ struct RunRecord {
   std::vector<FrameRecord> frames;
   std::vector<WindowRecord> windows;
   std::vector<TrackingBreak> breaks;
+  std::vector<std::array<int, 3>> matrix;  // --full-matrix: from, to, inliers
   StageTimes stages;
   double decode_s = 0.0;
   double total_s = 0.0;
@@ -150,6 +154,25 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
     rec.breaks.insert(rec.breaks.end(), o.breaks.begin(), o.breaks.end());
   };
 
+  // --full-matrix: every frame registered to each of the N before it (for the histogram
+  // pictures), outside the pipeline's own bookkeeping. The store extracts each frame once; the
+  // pipeline's push() below finds the features already there.
+  std::deque<std::shared_ptr<const FrameFeatures>> recent;
+  auto full_matrix_row = [&](const Frame& f) {
+    const auto feats = p.store.add(f);
+    for (const auto& prev : recent) {
+      const std::vector<Match> m = p.matcher.match(*prev, *feats);
+      Correspondences c;
+      for (const Match& x : m) {
+        c.origin.push_back(prev->points[std::size_t(x.query)]);
+        c.candidate.push_back(feats->points[std::size_t(x.train)]);
+      }
+      rec.matrix.push_back({int(prev->frame_index), int(feats->frame_index), p.estimator.estimate(c).inliers});
+    }
+    recent.push_back(feats);
+    if (recent.size() > a.window) recent.pop_front();
+  };
+
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   Progress progress("odometry", src.size());
@@ -158,6 +181,7 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
     std::optional<Frame> f = src.next();
     rec.decode_s += std::chrono::duration<double>(Clock::now() - t0).count();
     if (!f) break;
+    if (a.full_matrix) full_matrix_row(*f);
     take(p.push(std::move(*f)));
     progress.update(++rec.frames_read);
   }
@@ -244,6 +268,11 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
     }
   }
   if (map) map->write_ply((dir / "map.ply").string());
+  if (a.full_matrix) {
+    std::ofstream out(dir / "matrix.csv");
+    out << "from,to,inliers\n";
+    for (const auto& m : rec.matrix) out << m[0] << ',' << m[1] << ',' << m[2] << '\n';
+  }
 
   // Segments: the frames each one spans (first to last keyframe).
   std::map<int, std::pair<std::size_t, std::size_t>> seg_span;
@@ -293,7 +322,8 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"gait_blur", a.source.gait_blur ? nlohmann::json(*a.source.gait_blur) : nlohmann::json(nullptr)},
                      {"min_depth_m", a.source.min_depth_m ? nlohmann::json(*a.source.min_depth_m) : nlohmann::json(nullptr)},
                      {"max_depth_m", a.source.max_depth_m ? nlohmann::json(*a.source.max_depth_m) : nlohmann::json(nullptr)},
-                     {"voxel_m", a.voxel_m}};
+                     {"voxel_m", a.voxel_m},
+                     {"full_matrix", a.full_matrix}};
   std::size_t registered = 0;
   for (const auto& f : rec.frames) registered += f.segment >= 0 && f.selected;
   j["counts"] = {{"frames", rec.frames_read},
@@ -391,6 +421,8 @@ void add_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--voxel", a->voxel_m, "Map voxel size [m]")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_flag("--no-map", a->no_map, "Do not fuse map.ply");
+  cmd->add_flag("--full-matrix", a->full_matrix,
+                "Also register every frame to each of the N before it: matrix.csv (slow; for histogram pictures)");
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   add_source_options(*cmd, a->source);
   cmd->callback([a] { run_run(*a); });

@@ -68,6 +68,19 @@ TEST(RunCli, SameInputSameOutput) {
   EXPECT_EQ(slurp(a / "windows.csv"), slurp(b / "windows.csv"));
 }
 
+TEST(RunCli, FullMatrixRegistersEveryFrameToItsPredecessorsInTheWindow) {
+  const fs::path out = scratch("run-full-matrix");
+  const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 19 --window 5 --no-map --full-matrix --out " +
+                              q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Frames 0..19, each registered to the (up to) 5 before it: 0+1+2+3+4 + 15*5 = 85 pairs.
+  EXPECT_EQ(count_lines(out / "matrix.csv"), 86u);
+  // Without the flag there is no matrix: only the pairs the selector needs are registered.
+  const fs::path plain = scratch("run-no-matrix");
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + " --last 19 --window 5 --no-map --out " + q(plain)).exit_code, 0);
+  EXPECT_FALSE(fs::exists(plain / "matrix.csv"));
+}
+
 TEST(RunCli, AWindowLargerThanTheSequenceStillRuns) {
   const fs::path out = scratch("run-big-window");
   const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 9 --window 100 --no-map --out " + q(out));

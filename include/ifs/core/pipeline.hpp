@@ -29,7 +29,9 @@ struct PipelineSettings {
   std::size_t window_size = 30;      ///< N: frames after the origin it may be registered to
   std::size_t min_features = 10;     ///< a frame with fewer features cannot start a segment
   std::size_t max_buffer = 0;        ///< frames buffered at most before deciding (0: 4 N)
-  bool keep_keyframe_pixels = true;  ///< keyframe events carry the frame (for map fusion)
+  /// Keyframe events carry the frame's pixels (for map fusion). When false, pixels are dropped
+  /// as soon as the features are extracted: memory is then the features of the window only.
+  bool keep_keyframe_pixels = true;
 };
 
 /// A keyframe: a frame selected as origin, with its pose.
@@ -131,6 +133,11 @@ class Pipeline {
     const auto t0 = Clock::now();
     e.features = store.add(frame);
     times_.features_s += seconds_since(t0);
+    if (!settings.keep_keyframe_pixels) {  // only the features are needed from here on
+      frame.color = {};
+      frame.depth = {};
+      frame.storage.reset();
+    }
     e.frame = std::move(frame);
     buffer_.push_back(std::move(e));
     if (!origin_) start_segment(out);
