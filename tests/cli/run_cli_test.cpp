@@ -13,6 +13,7 @@
 #include <ifs/core/tum_io.hpp>
 
 #include "cli/cli_runner.hpp"
+#include "opencv/folder_fixtures.hpp"
 
 namespace ifs::test {
 namespace {
@@ -79,6 +80,29 @@ TEST(RunCli, FullMatrixRegistersEveryFrameToItsPredecessorsInTheWindow) {
   const fs::path plain = scratch("run-no-matrix");
   ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + " --last 19 --window 5 --no-map --out " + q(plain)).exit_code, 0);
   EXPECT_FALSE(fs::exists(plain / "matrix.csv"));
+}
+
+// The same command on every kind of input: an ONI recording, a TUM folder, a pose-list folder.
+TEST(RunCli, RunsOnOniTumAndPoseListInputs) {
+  const fs::path oni = scratch("run-oni");
+  CliResult r = run_ifs("run " + q(data("oni/kinect-v1-12frames.oni")) + " --out " + q(oni));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames 12,"), std::string::npos) << r.out;
+  EXPECT_GE(read_tum((oni / "trajectory.tum").string()).size(), 2u);
+
+  const fs::path tum = make_tum("run-tum-in");
+  const fs::path tum_out = scratch("run-tum");
+  r = run_ifs("run " + q(tum) + " --intrinsics fr2 --no-map --out " + q(tum_out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_tum((tum_out / "trajectory.tum").string()).size(), 2u);  // the pair registers
+
+  const fs::path pl_out = scratch("run-pose-list");
+  r = run_ifs("run " + q(data("kinect-5-wide")) + " --intrinsics 518,519,325.5,253.5 --no-map --out " + q(pl_out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream js(pl_out / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["kind"], "pose-list");
+  EXPECT_EQ(j["counts"]["frames"], 5);
 }
 
 TEST(RunCli, AWindowLargerThanTheSequenceStillRuns) {
