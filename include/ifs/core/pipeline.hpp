@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include <ifs/core/concepts.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/core/features.hpp>
 #include <ifs/core/frame.hpp>
@@ -111,6 +112,10 @@ struct PushOnly {};
 /// Selector:  FrameSelector contract (selectors.hpp)
 /// Estimator: RigidEstimator contract (ransac.hpp)
 template <class Source, class Store, class Matcher, class Selector, class Estimator = RansacSvdEstimator>
+#ifdef IFS_HAS_CONCEPTS
+  requires FeatureStoreLike<Store> && WindowMatcherLike<Matcher> && FrameSelectorLike<Selector> &&
+           RigidEstimatorLike<Estimator>
+#endif
 class Pipeline {
  public:
   Source source;
