@@ -78,9 +78,10 @@ TEST(EvalCli, AlignmentModesAndMaxDiff) {
 
 TEST(EvalCli, RpeDriftPerSecond) {
   const auto j = json_of(run_ifs("eval rpe " + kGt + " " + kEst + " --delta 1 --unit s --json"));
-  EXPECT_GT(j["pairs"].get<int>(), 700);
-  EXPECT_GT(j["rmse"].get<double>(), 0.005);
-  EXPECT_LT(j["rmse"].get<double>(), 0.1);
+  // TUM evaluate_rpe --fixed_delta --delta 1 --delta_unit s, recomputed with numpy outside the
+  // repo: 753 pairs, 0.021554 m/s.
+  EXPECT_EQ(j["pairs"].get<int>(), 753);
+  EXPECT_NEAR(j["rmse"].get<double>(), 0.021554, 0.5e-6);
   EXPECT_TRUE(j["rotation_deg"].contains("median"));
   const auto f = json_of(run_ifs("eval rpe " + kGt + " " + kEst + " --json"));
   EXPECT_EQ(f["pairs"].get<int>(), 785);  // delta 1 frame over 786 associated poses

@@ -169,6 +169,55 @@ TEST_F(Fr1Xyz, NearestAssociationApeMatchesEvo) {
   EXPECT_NEAR(r.translation.rmse, 0.013470, 0.5e-6);
 }
 
+TEST_F(Fr1Xyz, RpeOneSecondMatchesEvaluateRpe) {
+  // Brute-force TUM evaluate_rpe --fixed_delta --delta 1 --delta_unit s: over all estimate
+  // poses, j = argmin |t_j - (t_i + 1)| (dropped when j is the last), ground truth = the nearest
+  // stamp, kept within 2 x the median ground-truth interval.
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < gt.size(); ++k) gaps.push_back(gt[k].timestamp_s - gt[k - 1].timestamp_s);
+  std::nth_element(gaps.begin(), gaps.begin() + std::ptrdiff_t(gaps.size() / 2), gaps.end());
+  const double max_gt = 2.0 * gaps[gaps.size() / 2];
+  auto argmin = [](const Trajectory& t, double x) {
+    std::size_t b = 0;
+    for (std::size_t k = 1; k < t.size(); ++k)
+      if (std::abs(t[k].timestamp_s - x) < std::abs(t[b].timestamp_s - x)) b = k;
+    return b;
+  };
+  std::vector<double> err;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const std::size_t j = argmin(est, est[i].timestamp_s + 1.0);
+    if (j == est.size() - 1) continue;
+    const std::size_t g0 = argmin(gt, est[i].timestamp_s), g1 = argmin(gt, est[j].timestamp_s);
+    if (std::abs(gt[g0].timestamp_s - est[i].timestamp_s) > max_gt ||
+        std::abs(gt[g1].timestamp_s - est[j].timestamp_s) > max_gt)
+      continue;
+    const Pose E = (gt[g0].T_world_camera.inverse() * gt[g1].T_world_camera).inverse() *
+                   (est[i].T_world_camera.inverse() * est[j].T_world_camera);
+    err.push_back(E.translation().norm());
+  }
+  double sse = 0.0;
+  for (double e : err) sse += e * e;
+  const double expect_rmse = std::sqrt(sse / double(err.size()));
+
+  ifs::RpeOptions o;
+  o.delta = 1.0;
+  o.unit = DeltaUnit::kSeconds;
+  o.association = Association::kNearest;
+  o.max_diff_s = max_gt;
+  const auto r = ifs::relative_pose_error(gt, est, o);
+  EXPECT_EQ(r.translation.pairs, err.size());
+  EXPECT_NEAR(r.translation.rmse, expect_rmse, 1e-9);
+  // numpy re-computation of evaluate_rpe's definition (outside the repo): 753 pairs, rmse
+  // 0.0215537804 m/s, rotation rmse 0.9344804594 deg.
+  EXPECT_EQ(r.translation.pairs, 753u);
+  EXPECT_NEAR(r.translation.rmse, 0.021554, 0.5e-6);
+  EXPECT_NEAR(r.rotation_deg.rmse, 0.93448, 0.5e-5);
+  // The default TUM association gives the same ground-truth poses here.
+  o.association = Association::kTum;
+  o.max_diff_s = -1.0;
+  EXPECT_NEAR(ifs::relative_pose_error(gt, est, o).translation.rmse, 0.021554, 0.5e-6);
+}
+
 TEST_F(Fr1Xyz, OffsetShiftsTheAssociation) {
   auto o = opts(AlignMode::kSE3);
   o.offset_s = 0.5;  // a wrong offset: fewer pairs are not the point, a worse fit is

@@ -25,15 +25,18 @@
 //    angle(R(E)) [deg]. Pairs, for every start i (overlapping, as TUM's evaluate_rpe with a fixed
 //    delta and evo with all_pairs):
 //      kFrames:  j = i + delta (delta rounded to a whole number >= 1).
-//      kSeconds: TUM evaluate_rpe: j = the index whose estimate stamp is closest to
-//                t_est_i + delta; the pair is dropped when j is the last index (TUM's rule for a
-//                pair that ran off the end) or j <= i. With delta 1 s the RMSE is drift in m/s.
+//      kSeconds: TUM evaluate_rpe (--fixed_delta): over the whole estimate, j = the estimate
+//                pose whose stamp is closest to t_est_i + delta; the pair is dropped when j is
+//                the estimate's last pose (TUM's rule for a pair that ran off the end), j <= i,
+//                or either pose has no associated ground truth. With delta 1 s the RMSE is
+//                drift in m/s. With --assoc nearest --max-diff (2 x the median ground-truth
+//                interval) the ground-truth poses are TUM's too (nearest within that window).
 //      kMetres:  j = the first index after i where the ground truth's path length from i reaches
 //                delta (no pair when it never does).
 //      kDegrees: j = the first index after i where the ground truth's accumulated rotation
 //                (sum of consecutive rotation angles) from i reaches delta [deg].
-//    Unlike TUM's evaluate_rpe, which takes each estimate pose's nearest ground-truth pose, the
-//    pairs run over the associated sequence (any --assoc mode).
+//    The ground-truth pose of each estimate pose is its associated one (any --assoc mode); TUM's
+//    evaluate_rpe takes the nearest within 2 x the median ground-truth interval instead.
 #pragma once
 
 #include <algorithm>
@@ -217,13 +220,14 @@ struct RpeOptions : EvalOptions {
   DeltaUnit unit = DeltaUnit::kFrames;
 };
 
-/// Index pairs (i, j) into a sequence of poses with stamps, see the file comment.
+/// Index pairs (i, j) into a sequence of poses, see the file comment. kSeconds reads only
+/// stamps_s, the other units only `reference` (the ground-truth poses for kMetres / kDegrees).
 /// Throws InvalidArgument for delta <= 0 (or not finite).
 inline std::vector<std::pair<std::size_t, std::size_t>> rpe_pairs(const std::vector<double>& stamps_s,
                                                                   const std::vector<Pose>& reference, double delta,
                                                                   DeltaUnit unit) {
   if (!(delta > 0.0) || !std::isfinite(delta)) throw InvalidArgument("RPE delta must be > 0");
-  const std::size_t n = reference.size();
+  const std::size_t n = unit == DeltaUnit::kSeconds ? stamps_s.size() : reference.size();
   std::vector<std::pair<std::size_t, std::size_t>> out;
   if (n < 2) return out;
   switch (unit) {
@@ -272,8 +276,18 @@ struct RpeResult {
 inline RpeResult relative_pose_error(const Trajectory& gt, const Trajectory& est, const RpeOptions& o = {}) {
   RpeResult r;
   r.data = associate_and_align(gt, est, o);
-  r.index_pairs = rpe_pairs(o.unit == DeltaUnit::kSeconds ? r.data.t_est_s : r.data.t_gt_s, r.data.gt, o.delta,
-                            o.unit);
+  if (o.unit == DeltaUnit::kSeconds) {
+    // TUM evaluate_rpe: pairs over all the estimate's stamps; a pair counts when both its
+    // poses are associated with ground truth.
+    std::vector<double> t_all;
+    for (const auto& p : est) t_all.push_back(p.timestamp_s);
+    std::vector<std::ptrdiff_t> seq(est.size(), -1);
+    for (std::size_t k = r.data.pairs.size(); k-- > 0;) seq[r.data.pairs[k].second] = std::ptrdiff_t(k);
+    for (const auto& [i, j] : rpe_pairs(t_all, {}, o.delta, o.unit))
+      if (seq[i] >= 0 && seq[j] >= 0) r.index_pairs.emplace_back(std::size_t(seq[i]), std::size_t(seq[j]));
+  } else {
+    r.index_pairs = rpe_pairs(r.data.t_gt_s, r.data.gt, o.delta, o.unit);
+  }
   if (r.index_pairs.empty())
     throw InputError(o.est_name, "no pose pair reaches the RPE delta " + std::to_string(o.delta) + " among " +
                                      std::to_string(r.data.pairs.size()) + " associated poses");
