@@ -61,11 +61,15 @@ struct IcpSettings {
   // ---- validity of the result ----
   /// Fraction of the candidate's points with an origin neighbour within the maximum
   /// correspondence distance at the result; less is "too little overlap".
-  double min_overlap_fraction = 0.3;
+  /// (7-Scenes pairs up to 30 frames apart: 0.95-0.99; unrelated views that ICP dragged into
+  /// a local minimum: 0.2-0.63.)
+  double min_overlap_fraction = 0.7;
   int min_correspondences = 30;  ///< fewer matched pairs at any iteration: invalid
   /// Bound on the RMS residual at the result: the point-to-plane distance where the origin has
-  /// normals (or GICP covariances), else the point-to-point distance.
-  double max_rmse_m = 0.02;
+  /// normals (or GICP covariances), else the point-to-point distance (which, between two
+  /// sparse samplings of a surface, is about half the point spacing: loosen this for clouds
+  /// without normals). 7-Scenes (Kinect v1) pairs: 8-14 mm.
+  double max_rmse_m = 0.015;
   bool require_convergence = true;  ///< not converged within max_iterations: invalid
   /// Degenerate geometry (one plane, two parallel planes, a cylinder: surfaces that slide along
   /// each other): at the result, the smallest eigenvalue of the point-to-plane information
@@ -86,10 +90,7 @@ struct IcpSettings {
 };
 
 struct IcpPointToPointSettings : IcpSettings {
-  IcpPointToPointSettings() {
-    max_iterations = 100;  // point-to-point converges linearly: slow along sliding surfaces
-    max_rmse_m = 0.03;     // nearest-neighbour distances of sparse clouds
-  }
+  IcpPointToPointSettings() { max_iterations = 100; }  // linear convergence: slow along sliding surfaces
 };
 
 struct IcpPointToPlaneSettings : IcpSettings {};
