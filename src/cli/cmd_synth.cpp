@@ -1,0 +1,276 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// `ifs synth hallway --out DIR`: the IFS paper's canine hallway benchmark, rendered with exact
+// ground truth as a TUM RGB-D folder (see ifs/core/hallway.hpp for the model).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <ifs/core/error.hpp>
+#include <ifs/core/hallway.hpp>
+#include <ifs/core/tum_io.hpp>
+
+#include "commands.hpp"
+#include "source_options.hpp"
+
+namespace ifs::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct SynthHallwayArgs {
+  std::string out_dir;
+  std::string trial = "slow1";
+  std::optional<double> speed;
+  double length_m = 44.0;
+  std::uint64_t seed = 1;
+  int subframes = hallway::KinectModel{}.subframes;
+  double exposure_ms = hallway::KinectModel{}.exposure_s * 1000.0;
+  bool no_depth_noise = false;
+  double color_noise = hallway::KinectModel{}.color_noise;
+  std::optional<double> featureless_start_m;
+  double featureless_length_m = hallway::HallwaySpec{}.featureless_length_m;
+  unsigned threads = 0;
+  bool quiet = false;
+};
+
+std::string stamp(double t) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(6) << t;
+  return s.str();
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  if (!out) throw InputError(p.string(), "cannot open for writing");
+  out << text;
+  if (!out) throw InputError(p.string(), "write failed");
+}
+
+void write_png(const fs::path& p, const cv::Mat& m) {
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", m, buf, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+    throw InputError(p.string(), "cannot encode PNG");
+  std::ofstream out(p, std::ios::binary);
+  if (!out) throw InputError(p.string(), "cannot open for writing");
+  out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size()));
+  if (!out) throw InputError(p.string(), "write failed");
+}
+
+nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames) {
+  const auto& g = t.gait;
+  const auto& h = t.hall;
+  const auto& s = t.sensor;
+  const double r2d = 180.0 / hallway::kPi;
+  nlohmann::json j;
+  j["trial"] = t.name;
+  j["speed_mps"] = g.speed_mps;
+  j["seed"] = t.seed;
+  j["frames"] = frames;
+  j["fps"] = s.fps;
+  j["duration_s"] = double(frames) / s.fps;
+  j["world_frame"] = "x down the hallway (the dog walks x = 0 .. length), y left, z up; floor z = 0";
+  j["hallway"] = {{"length_m", h.length_m},
+                  {"width_m", h.width_m},
+                  {"height_m", h.height_m},
+                  {"x_min_m", -h.start_margin_m},
+                  {"x_max_m", h.length_m + h.end_margin_m},
+                  {"featureless_start_m", h.featureless_begin()},
+                  {"featureless_end_m", h.featureless_end()},
+                  {"door_spacing_m", h.door_spacing_m},
+                  {"poster_spacing_m", h.poster_spacing_m},
+                  {"light_spacing_m", h.light_spacing_m},
+                  {"ceiling_tile_m", h.tile_m}};
+  j["gait"] = {{"enabled", g.gait},
+               {"stride_hz", g.stride_hz},
+               {"roll_amplitude_deg", g.roll_amp_rad * r2d},
+               {"pitch_amplitude_deg", g.pitch_amp_rad * r2d},
+               {"yaw_amplitude_deg", g.yaw_amp_rad * r2d},
+               {"bounce_amplitude_m", g.bounce_amp_m},
+               {"sway_amplitude_m", g.sway_amp_m},
+               {"phase_rad", g.phase_rad},
+               {"first_inflection_s", g.inflection_time(0)},
+               {"inflection_interval_s", g.gait ? 0.5 / g.stride_hz : 0.0},
+               {"path_lateral_m", g.lateral_m},
+               {"meander_amplitude_m", g.meander_amp_m},
+               {"meander_period_m", g.meander_period_m},
+               {"crab_yaw_deg", g.crab_rad * r2d},
+               {"mount_height_m", g.mount_height_m},
+               {"mount_pitch_up_deg", g.mount_pitch_rad * r2d},
+               {"model",
+                "stride f = 1.6 + 0.5 v Hz; roll (4 + 3 v) deg sin(2 pi f t + phase); pitch (0.6 + 0.4 v) deg and "
+                "bounce 0.01 v m at 2 f; sway 0.015 v m, yaw 0.5 v deg in phase with roll; v >= 2: 0.35 m from the "
+                "right wall, 10 deg crab"}};
+  j["sensor"] = {{"width", s.width},
+                 {"height", s.height},
+                 {"hfov_deg", s.hfov_deg},
+                 {"vfov_deg", s.vfov_deg},
+                 {"min_depth_m", s.min_depth_m},
+                 {"max_depth_m", s.max_depth_m},
+                 {"depth_noise", s.depth_noise},
+                 {"depth_sigma", "0.0012 + 0.0019 (z - 0.4)^2 m"},
+                 {"disparity_constant", s.disparity_constant},
+                 {"depth_scale", s.depth_scale},
+                 {"exposure_s", s.exposure_s},
+                 {"subframes", s.subframes},
+                 {"color_noise", s.color_noise}};
+  return j;
+}
+
+void run_synth_hallway(const SynthHallwayArgs& a) {
+  hallway::HallwaySpec hall;
+  hall.length_m = a.length_m;
+  if (a.featureless_start_m) hall.featureless_start_m = *a.featureless_start_m;
+  hall.featureless_length_m = a.featureless_length_m;
+  hallway::KinectModel sensor;
+  sensor.subframes = a.subframes;
+  sensor.exposure_s = a.exposure_ms / 1000.0;
+  sensor.depth_noise = !a.no_depth_noise;
+  sensor.color_noise = a.color_noise;
+  const hallway::HallwayTrial trial = hallway::make_trial(a.speed ? std::string() : a.trial, a.speed, hall, sensor, a.seed);
+  const hallway::HallwayRenderer renderer(trial.hall, trial.sensor, trial.seed);
+  const std::size_t n = trial.frame_count();
+
+  const fs::path out(a.out_dir);
+  std::error_code ec;
+  fs::create_directories(out / "rgb", ec);
+  fs::create_directories(out / "depth", ec);
+  if (!fs::is_directory(out / "rgb") || !fs::is_directory(out / "depth"))
+    throw InputError(a.out_dir, "cannot create output folder");
+
+  const auto t_start = std::chrono::steady_clock::now();
+  std::vector<Pose> poses(n);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex err_mutex;
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      try {
+        const hallway::HallwayFrame f = renderer.render(trial.gait, trial.frame_time(i), i);
+        poses[i] = f.T_world_camera;
+        cv::Mat rgb(f.color.height(), f.color.width(), CV_8UC3, const_cast<std::uint8_t*>(f.color.data()));
+        cv::Mat bgr;
+        cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+        cv::Mat depth(f.depth.height(), f.depth.width(), CV_16UC1, const_cast<std::uint16_t*>(f.depth.data()));
+        char name[32];
+        std::snprintf(name, sizeof name, "%06zu.png", i);
+        write_png(out / "rgb" / name, bgr);
+        write_png(out / "depth" / name, depth);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(err_mutex);
+        if (!error) error = std::current_exception();
+        failed = true;
+        next = n;
+      }
+      ++done;
+    }
+  };
+  unsigned threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = unsigned(std::min<std::size_t>(threads, n));
+  std::vector<std::thread> pool;
+  for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+  {
+    Progress progress("rendering " + trial.name, n);
+    while (done.load() < n && !failed.load()) {
+      progress.update(done.load());
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    for (auto& t : pool) t.join();
+    progress.update(done.load());
+    progress.finish();
+  }
+  if (error) std::rethrow_exception(error);
+
+  std::ostringstream rgb_txt, depth_txt;
+  rgb_txt << "# color images\n# synthetic hallway trial " << trial.name << ", seed " << trial.seed
+          << "\n# timestamp filename\n";
+  depth_txt << "# depth maps (16-bit PNG, 5000 units per metre, 0 = no depth)\n# synthetic hallway trial "
+            << trial.name << ", seed " << trial.seed << "\n# timestamp filename\n";
+  Trajectory gt;
+  for (std::size_t i = 0; i < n; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06zu.png", i);
+    const std::string t = stamp(trial.frame_time(i));
+    rgb_txt << t << " rgb/" << name << '\n';
+    depth_txt << t << " depth/" << name << '\n';
+    gt.push_back(trial.frame_time(i), poses[i]);
+  }
+  write_text(out / "rgb.txt", rgb_txt.str());
+  write_text(out / "depth.txt", depth_txt.str());
+  {
+    std::ostringstream g;
+    g << "# ground truth trajectory: T_world_camera at mid-exposure (world: the hallway frame, x down the hallway)\n"
+         "# timestamp tx ty tz qx qy qz qw\n";
+    write_tum(g, gt);
+    write_text(out / "groundtruth.txt", g.str());
+  }
+  const PinholeIntrinsics k = renderer.intrinsics();
+  nlohmann::json kj = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height}};
+  write_text(out / "intrinsics.json", kj.dump(2) + "\n");
+  write_text(out / "hallway.json", describe(trial, n).dump(2) + "\n");
+
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (!a.quiet)
+    std::printf("%s: %zu frames (%.1f m at %.2f m/s, %d sub-frames), %.1f s (%.1f ms/frame, %u threads) -> %s\n",
+                trial.name.c_str(), n, trial.hall.length_m, trial.gait.speed_mps, trial.sensor.subframes, secs,
+                1000.0 * secs / double(n), threads, a.out_dir.c_str());
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app) {
+  CLI::App* synth = app.add_subcommand("synth", "Render synthetic benchmark recordings with exact ground truth");
+  synth->require_subcommand(1);
+  auto a = std::make_shared<SynthHallwayArgs>();
+  CLI::App* cmd = synth->add_subcommand(
+      "hallway", "The IFS paper's canine hallway trials (Table 1) as a TUM folder: a plain hallway, a Kinect on a "
+                 "dog's harness looking up and back, gait roll, motion blur over the exposure");
+  cmd->add_option("--out", a->out_dir, "Output folder (rgb.txt, depth.txt, groundtruth.txt, intrinsics.json, hallway.json)")
+      ->required();
+  cmd->add_option("--trial", a->trial, "slow1 | slow2 | medium1 | medium2 | fast1 | fast2 | cart")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"slow1", "slow2", "medium1", "medium2", "fast1", "fast2", "cart"}));
+  cmd->add_option("--speed", a->speed, "Custom dog speed [m/s] instead of a trial's")->check(CLI::PositiveNumber);
+  cmd->add_option("--length", a->length_m, "Distance walked [m]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", a->seed, "Seed of the gait phase, textures and noise")->capture_default_str();
+  cmd->add_option("--subframes", a->subframes, "Renders averaged over the exposure (1: no blur)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  cmd->add_option("--exposure", a->exposure_ms, "Exposure [ms]")->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  cmd->add_flag("--no-depth-noise", a->no_depth_noise, "Exact depth (range limits still apply)");
+  cmd->add_option("--color-noise", a->color_noise, "Color sensor noise sigma [8-bit levels]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--featureless-start", a->featureless_start_m, "Start of the plain stretch [m] (default 0.55 length)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--featureless-length", a->featureless_length_m, "Length of the plain stretch [m]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", a->threads, "Render threads (0: all cores)")->capture_default_str();
+  cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
+  cmd->callback([a] { run_synth_hallway(*a); });
+}
+
+}  // namespace ifs::cli
