@@ -1,0 +1,549 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// `ifs compare INPUT... --out DIR`: the same recorded input for every method, each run in a
+// process of its own; accuracy, robustness, time, CPU load and memory in tables and a report.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <ifs/core/error.hpp>
+#include <ifs/core/metrics.hpp>
+#include <ifs/core/tum_io.hpp>
+
+#include "commands.hpp"
+#include "source_options.hpp"
+#include "svg_plot.hpp"
+
+namespace ifs::cli {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Method {
+  std::string name;
+  std::vector<std::string> args;  ///< options of `ifs run`
+};
+
+struct CompareArgs {
+  std::vector<std::string> inputs;
+  std::string out_dir;
+  SourceOptions source;
+  std::string plan;
+  std::vector<std::string> selectors = {"ifs", "consecutive", "sharpness"};
+  std::vector<std::string> features = {"orb"};
+  std::vector<std::string> matchers = {"bf"};
+  std::vector<std::string> run_options;  ///< passed to every `ifs run`
+  bool map = false;
+};
+
+struct RunRow {
+  std::string input, input_name, method;
+  bool ok = false;
+  std::string error;
+  json run;  ///< the run's run.json
+  double wall_s = 0, cpu_s = 0, peak_rss_mb = 0;
+  std::optional<double> rpe_m_per_s, rpe_deg_per_s;
+  fs::path dir;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string last_line(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
+  const auto p = t.rfind('\n');
+  return p == std::string::npos ? t : t.substr(p + 1);
+}
+
+// The source options as `ifs run` arguments, so every method reads identical frames.
+std::vector<std::string> source_args(const SourceOptions& o) {
+  std::vector<std::string> a;
+  auto add = [&](const std::string& k, const std::string& v) { a.push_back(k), a.push_back(v); };
+  auto d = [](double x) {
+    std::ostringstream s;
+    s << std::setprecision(17) << x;
+    return s.str();
+  };
+  if (o.first) add("--first", std::to_string(o.first));
+  if (o.last) add("--last", std::to_string(*o.last));
+  if (o.stride != 1) add("--stride", std::to_string(o.stride));
+  if (o.min_depth_m) add("--min-depth", d(*o.min_depth_m));
+  if (o.max_depth_m) add("--max-depth", d(*o.max_depth_m));
+  if (o.fps) add("--fps", d(*o.fps));
+  if (!o.intrinsics.empty()) add("--intrinsics", o.intrinsics);
+  if (!o.color_intrinsics.empty()) add("--color-intrinsics", o.color_intrinsics);
+  if (o.depth_scale) add("--depth-scale", d(*o.depth_scale));
+  if (o.gait_blur) {
+    if (o.gait_blur->empty())
+      a.push_back("--gait-blur");
+    else
+      add("--gait-blur", *o.gait_blur);
+  }
+  return a;
+}
+
+std::vector<Method> read_plan(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open plan file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(path, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.contains("methods") || !j["methods"].is_array() || j["methods"].empty())
+    throw InputError(path, "expected {\"methods\": [{\"name\": ..., \"args\": [...]}, ...]}");
+  std::vector<Method> m;
+  for (const auto& e : j["methods"]) {
+    if (!e.is_object() || !e.contains("name") || !e["name"].is_string())
+      throw InputError(path, "every method needs a \"name\" string");
+    Method x{e["name"].get<std::string>(), {}};
+    if (e.contains("args")) {
+      if (!e["args"].is_array()) throw InputError(path, "method '" + x.name + "': \"args\" must be a list of strings");
+      for (const auto& a : e["args"]) {
+        if (!a.is_string()) throw InputError(path, "method '" + x.name + "': \"args\" must be a list of strings");
+        x.args.push_back(a.get<std::string>());
+      }
+    }
+    m.push_back(std::move(x));
+  }
+  return m;
+}
+
+std::vector<Method> methods_of(const CompareArgs& a) {
+  if (!a.plan.empty()) return read_plan(a.plan);
+  std::vector<Method> m;
+  for (const auto& s : a.selectors)
+    for (const auto& f : a.features)
+      for (const auto& x : a.matchers) {
+        std::string name = s;
+        if (a.features.size() > 1) name += "/" + f;
+        if (a.matchers.size() > 1) name += "/" + x;
+        m.push_back({name, {"--selector", s, "--features", f, "--matcher", x}});
+      }
+  return m;
+}
+
+std::string safe_name(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return s;
+}
+
+// Runs `ifs run ...` in a child process; fills wall/cpu/rss and ok/error.
+void run_child(RunRow& row, const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string self = "/proc/self/exe";
+  argv.push_back(self.data());
+  std::vector<std::string> store = args;
+  for (auto& s : store) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const std::string out = (row.dir / "run.out").string(), err = (row.dir / "run.err").string();
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("ifs compare: fork failed");
+  if (pid == 0) {
+    const int fo = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fe = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fo >= 0) ::dup2(fo, STDOUT_FILENO);
+    if (fe >= 0) ::dup2(fe, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  ::wait4(pid, &status, 0, &ru);
+  row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.cpu_s = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  row.peak_rss_mb = double(ru.ru_maxrss) / 1024.0;
+  row.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!row.ok) {
+    row.error = last_line(slurp(err));
+    if (row.error.empty()) row.error = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status)) : "failed";
+  }
+}
+
+double jnum(const json& j, std::initializer_list<const char*> path, double fallback = NAN) {
+  const json* p = &j;
+  for (const char* k : path) {
+    if (!p->is_object() || !p->contains(k)) return fallback;
+    p = &(*p)[k];
+  }
+  return p->is_number() ? p->get<double>() : fallback;
+}
+
+std::string fmt(double v, int digits = 3) {
+  if (std::isnan(v)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+// ---- the report ------------------------------------------------------------------------
+
+struct Series {
+  std::string label;
+  Trajectory aligned;
+  std::vector<double> t_s, err_m;
+};
+
+std::pair<int, int> main_axes(const Trajectory& t) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e18), hi = -lo;
+  for (const auto& p : t) lo = lo.cwiseMin(p.T_world_camera.translation()), hi = hi.cwiseMax(p.T_world_camera.translation());
+  const Eigen::Vector3d ext = hi - lo;
+  int a = 0, b = 1;
+  if (ext(2) > ext(a) && ext(2) > ext(b)) (ext(a) < ext(b) ? a : b) = 2;
+  if (a > b) std::swap(a, b);
+  return {a, b};
+}
+
+std::vector<std::pair<double, double>> project(const Trajectory& t, int a, int b) {
+  std::vector<std::pair<double, double>> v;
+  for (const auto& p : t) v.emplace_back(p.T_world_camera.translation()(a), p.T_world_camera.translation()(b));
+  return v;
+}
+
+std::vector<std::pair<double, double>> oblique(const Trajectory& t) {
+  std::vector<std::pair<double, double>> v;
+  for (const auto& p : t) {
+    const Eigen::Vector3d x = p.T_world_camera.translation();
+    v.emplace_back(x.x() - 0.6 * x.z(), x.y() - 0.35 * x.z());  // a cabinet projection of the 3D path
+  }
+  return v;
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cur;
+    for (char c : line) {
+      if (c == ',') f.push_back(cur), cur.clear();
+      else cur.push_back(c);
+    }
+    f.push_back(cur);
+    rows.push_back(std::move(f));
+  }
+  return rows;
+}
+
+// The first paper's Figure 4 (a window's inlier histogram, local maxima, the chosen frame) and
+// Figure 3 (inliers over time, selected frames marked), from one IFS run's CSV files.
+std::string ifs_figures(const RunRow& r) {
+  std::string html;
+  const auto windows = read_csv(r.dir / "windows.csv");
+  std::vector<std::size_t> picks;
+  for (std::size_t i = 0; i < windows.size() && picks.size() < 3; ++i)
+    if (windows[i].size() >= 6 && windows[i][3] == "furthest-maximum" && (picks.empty() || i >= picks.back() + windows.size() / 4))
+      picks.push_back(i);
+  for (std::size_t wi : picks) {
+    const auto& w = windows[wi];
+    std::vector<std::pair<double, double>> all, maxima, chosen;
+    std::vector<std::string> lm;
+    std::stringstream ls(w[4]);
+    for (std::string x; std::getline(ls, x, ';');) lm.push_back(x);
+    std::stringstream hs(w[5]);
+    for (std::string x; std::getline(hs, x, ';');) {
+      const auto c = x.find(':');
+      const std::string fi = x.substr(0, c);
+      const double v = std::max(0.0, std::stod(x.substr(c + 1)));
+      const double f = std::stod(fi);
+      if (fi == w[2]) chosen.emplace_back(f, v);
+      else if (std::find(lm.begin(), lm.end(), fi) != lm.end()) maxima.emplace_back(f, v);
+      else all.emplace_back(f, v);
+    }
+    SvgPlot p(520, 260, "Window of origin " + w[0] + ": inlier histogram (Fig. 4)", "frame", "inliers");
+    p.fit({all, maxima, chosen, {{std::stod(w[0]), 0.0}}});
+    const double bw = all.size() + maxima.size() > 1 ? 0.8 * (p.str(), 1.0) : 0.8;
+    double step = 1.0;
+    if (all.size() + maxima.size() + chosen.size() > 1) {
+      std::vector<double> xs;
+      for (const auto* s : {&all, &maxima, &chosen})
+        for (const auto& q : *s) xs.push_back(q.first);
+      std::sort(xs.begin(), xs.end());
+      step = xs[1] - xs[0];
+    }
+    (void)bw;
+    p.bars(all, 0.8 * step, "#9ab", "inliers");
+    p.bars(maxima, 0.8 * step, "#d62728", "local maxima");
+    p.bars(chosen, 0.8 * step, "#2ca02c", "chosen (furthest above threshold)");
+    p.hline(std::stod(w[1]), "#555", "threshold " + w[1]);
+    html += p.str();
+  }
+  const auto frames = read_csv(r.dir / "frames.csv");
+  std::vector<std::pair<double, double>> inl, sel;
+  for (const auto& f : frames) {
+    if (f.size() < 5) continue;
+    const double idx = std::stod(f[0]), n = std::stod(f[2]);
+    if (n >= 0) inl.emplace_back(idx, n);
+    if (f[4] == "1") sel.emplace_back(idx, std::max(0.0, n));
+  }
+  SvgPlot p(1040, 260, "Inliers to the current origin over time, selected frames marked (Fig. 3)", "frame", "inliers");
+  p.fit({inl, sel});
+  p.line(inl, "#9ab", 1.0, "inliers to origin");
+  p.markers(sel, "#2ca02c", 2.5, "selected");
+  html += p.str();
+  return html;
+}
+
+void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
+                  const std::map<std::string, std::optional<Trajectory>>& gts, const fs::path& path) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ifs compare</title><style>"
+       "body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse;margin:12px 0}"
+       "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}th{background:#f2f2f2}"
+       "td.l{text-align:left}.err{color:#b00}svg.ifs-plot{margin:6px;border:1px solid #eee}</style></head><body>\n";
+  h << "<h1>ifs compare</h1>\n<p>" << rows.size() << " runs; every method reads identical frames (options: "
+    << html_escape([&] {
+         std::string s;
+         for (const auto& x : source_args(a.source)) s += x + " ";
+         return s.empty() ? std::string("none") : s;
+       }())
+    << ").</p>\n";
+  h << "<h2>Results (Table I)</h2>\n<table id=\"results\"><tr><th>input</th><th>method</th><th>ATE RMSE [m]</th>"
+       "<th>RPE [m/s]</th><th>RPE [deg/s]</th><th>frames</th><th>keyframes</th><th>segments</th><th>longest segment</th>"
+       "<th>wall [s]</th><th>CPU [s]</th><th>CPU load</th><th>peak RSS [MB]</th><th>status</th></tr>\n";
+  for (const auto& r : rows) {
+    h << "<tr><td class=\"l\">" << html_escape(r.input_name) << "</td><td class=\"l\">" << html_escape(r.method) << "</td>";
+    h << "<td>" << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << "</td><td>" << fmt(r.rpe_m_per_s.value_or(NAN), 4)
+      << "</td><td>" << fmt(r.rpe_deg_per_s.value_or(NAN), 2) << "</td><td>" << fmt(jnum(r.run, {"counts", "frames"}), 0)
+      << "</td><td>" << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << "</td><td>"
+      << fmt(jnum(r.run, {"counts", "segments"}), 0) << "</td><td>"
+      << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "%</td><td>" << fmt(r.wall_s, 2) << "</td><td>"
+      << fmt(r.cpu_s, 2) << "</td><td>" << fmt(r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN, 0) << "%</td><td>"
+      << fmt(r.peak_rss_mb, 0) << "</td><td class=\"l" << (r.ok ? "" : " err") << "\">"
+      << (r.ok ? "ok" : html_escape(r.error)) << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Process times (Table 2)</h2>\n<table id=\"times\"><tr><th>input</th><th>method</th>"
+       "<th>total [s]</th><th>decode</th><th>features</th><th>matching</th><th>RANSAC</th><th>selection</th><th>fps</th></tr>\n";
+  for (const auto& r : rows) {
+    if (!r.ok) continue;
+    h << "<tr><td class=\"l\">" << html_escape(r.input_name) << "</td><td class=\"l\">" << html_escape(r.method) << "</td>";
+    for (const char* k : {"total_s", "decode_s", "features_s", "matching_s", "ransac_s", "selection_s", "fps"})
+      h << "<td>" << fmt(jnum(r.run, {"times", k}), 2) << "</td>";
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
+
+  for (const auto& in : a.inputs) {
+    const std::string name = fs::path(in).filename().string();
+    h << "<h2>" << html_escape(name) << "</h2>\n";
+    const auto& gt = gts.at(in);
+    std::vector<Series> series;
+    for (const auto& r : rows) {
+      if (r.input != in || !r.ok || !gt) continue;
+      try {
+        const Trajectory est = read_tum((r.dir / "trajectory.tum").string());
+        const ApeResult ape = absolute_pose_error(*gt, est);
+        Series s;
+        s.label = r.method;
+        for (std::size_t k = 0; k < ape.data.est_aligned.size(); ++k) {
+          s.aligned.push_back(ape.data.t_est_s[k], ape.data.est_aligned[k]);
+          s.t_s.push_back(ape.data.t_est_s[k]);
+          s.err_m.push_back(ape.errors_m[k]);
+        }
+        series.push_back(std::move(s));
+      } catch (const std::exception&) {
+        // an estimate that cannot be aligned is listed in the table, not drawn
+      }
+    }
+    if (gt && !series.empty()) {
+      const auto [ax, bx] = main_axes(*gt);
+      const char* names = "xyz";
+      SvgPlot top(520, 440, "Trajectories from above (aligned to the ground truth)", std::string(1, names[ax]) + " [m]",
+                  std::string(1, names[bx]) + " [m]");
+      std::vector<std::vector<std::pair<double, double>>> all = {project(*gt, ax, bx)};
+      for (const auto& s : series) all.push_back(project(s.aligned, ax, bx));
+      top.fit(all, true);
+      top.line(all[0], "#000", 2.0, "ground truth");
+      for (std::size_t i = 0; i < series.size(); ++i) top.line(all[i + 1], series_color(i), 1.3, series[i].label);
+      SvgPlot iso(520, 440, "3D view (cabinet projection)", "", "");
+      std::vector<std::vector<std::pair<double, double>>> all3 = {oblique(*gt)};
+      for (const auto& s : series) all3.push_back(oblique(s.aligned));
+      iso.fit(all3, true);
+      iso.line(all3[0], "#000", 2.0, "ground truth");
+      for (std::size_t i = 0; i < series.size(); ++i) iso.line(all3[i + 1], series_color(i), 1.3, series[i].label);
+      SvgPlot err(1040, 260, "Position error along the trajectory (after alignment)", "time [s]", "error [m]");
+      std::vector<std::vector<std::pair<double, double>>> es;
+      for (const auto& s : series) {
+        std::vector<std::pair<double, double>> e;
+        for (std::size_t k = 0; k < s.t_s.size(); ++k) e.emplace_back(s.t_s[k], s.err_m[k]);
+        es.push_back(std::move(e));
+      }
+      err.fit(es);
+      for (std::size_t i = 0; i < es.size(); ++i) err.line(es[i], series_color(i), 1.3, series[i].label);
+      h << top.str() << iso.str() << err.str();
+    } else {
+      h << "<p>No ground truth, or no method produced a trajectory: no trajectory plots.</p>\n";
+    }
+    for (const auto& r : rows)
+      if (r.input == in && r.ok && r.run.contains("parameters") && r.run["parameters"].value("selector", "") == "ifs") {
+        h << "<h3>IFS: " << html_escape(r.method) << "</h3>\n" << ifs_figures(r);
+        break;
+      }
+  }
+  h << "</body></html>\n";
+  std::ofstream out(path);
+  out << h.str();
+  if (!out) throw InputError(path.string(), "write failed");
+}
+
+void run_compare(const CompareArgs& a) {
+  if (a.inputs.empty()) throw InvalidArgument("ifs compare needs at least one INPUT");
+  const std::vector<Method> methods = methods_of(a);
+  const fs::path dir(a.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw InputError(a.out_dir, "cannot create output folder");
+
+  std::map<std::string, std::optional<Trajectory>> gts;
+  for (const auto& in : a.inputs) {
+    const auto src = open_input(in, a.source);  // fails here, once, for an unreadable input
+    gts[in] = src->ground_truth() ? std::optional<Trajectory>(*src->ground_truth()) : std::nullopt;
+  }
+
+  std::vector<RunRow> rows;
+  Progress progress("compare", a.inputs.size() * methods.size());
+  std::size_t done = 0;
+  for (const auto& in : a.inputs) {
+    const std::string in_name = fs::path(in).lexically_normal().filename().string().empty()
+                                    ? fs::path(in).lexically_normal().parent_path().filename().string()
+                                    : fs::path(in).lexically_normal().filename().string();
+    for (const auto& m : methods) {
+      RunRow r;
+      r.input = in;
+      r.input_name = in_name;
+      r.method = m.name;
+      r.dir = dir / "runs" / safe_name(in_name) / safe_name(m.name);
+      fs::create_directories(r.dir);
+      std::vector<std::string> args = {"run", in, "--out", r.dir.string(), "--quiet"};
+      if (!a.map) args.push_back("--no-map");
+      for (const auto& x : source_args(a.source)) args.push_back(x);
+      for (const auto& x : a.run_options) args.push_back(x);
+      for (const auto& x : m.args) args.push_back(x);
+      run_child(r, args);
+      if (r.ok) {
+        std::ifstream js(r.dir / "run.json");
+        try {
+          r.run = json::parse(js);
+        } catch (const json::exception&) {
+          r.ok = false;
+          r.error = "run.json unreadable";
+        }
+      }
+      if (r.ok && gts[in]) {
+        try {
+          RpeOptions o;
+          o.delta = 1.0;
+          o.unit = DeltaUnit::kSeconds;
+          const RpeResult rpe = relative_pose_error(*gts[in], read_tum((r.dir / "trajectory.tum").string()), o);
+          r.rpe_m_per_s = rpe.translation.rmse;
+          r.rpe_deg_per_s = rpe.rotation_deg.rmse;
+        } catch (const std::exception&) {
+          // too few keyframes a second apart: no RPE
+        }
+      }
+      rows.push_back(std::move(r));
+      progress.update(++done);
+    }
+  }
+  progress.finish();
+
+  // Tables: CSV, JSON, Markdown.
+  json all = json::array();
+  std::ofstream csv(dir / "results.csv");
+  csv << "input,method,status,ate_rmse_m,rpe_m_per_s,rpe_deg_per_s,frames,keyframes,segments,breaks,"
+         "longest_segment_fraction,wall_s,cpu_s,cpu_load_pct,peak_rss_mb,decode_s,features_s,matching_s,ransac_s,"
+         "selection_s,error\n";
+  std::ofstream md(dir / "results.md");
+  md << "| input | method | ATE RMSE [m] | RPE [m/s] | frames | keyframes | segments | longest segment | wall [s] | "
+        "CPU [s] | CPU load | peak RSS [MB] | status |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    const double load = r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN;
+    json j = {{"input", r.input},   {"method", r.method},           {"ok", r.ok},
+              {"error", r.error},   {"wall_s", r.wall_s},           {"cpu_s", r.cpu_s},
+              {"cpu_load_pct", load}, {"peak_rss_mb", r.peak_rss_mb}, {"run_dir", r.dir.string()}};
+    j["ate_rmse_m"] = r.run.contains("ate") ? r.run["ate"]["rmse_m"] : json(nullptr);
+    j["rpe_m_per_s"] = r.rpe_m_per_s ? json(*r.rpe_m_per_s) : json(nullptr);
+    j["rpe_deg_per_s"] = r.rpe_deg_per_s ? json(*r.rpe_deg_per_s) : json(nullptr);
+    if (r.ok) {
+      j["counts"] = r.run["counts"];
+      j["times"] = r.run["times"];
+      j["longest_segment_fraction"] = r.run["longest_segment_fraction"];
+      j["parameters"] = r.run["parameters"];
+    }
+    all.push_back(j);
+    std::string err = r.error;
+    std::replace(err.begin(), err.end(), ',', ';');
+    csv << r.input_name << ',' << r.method << ',' << (r.ok ? "ok" : "failed") << ','
+        << fmt(jnum(r.run, {"ate", "rmse_m"}), 6) << ',' << fmt(r.rpe_m_per_s.value_or(NAN), 6) << ','
+        << fmt(r.rpe_deg_per_s.value_or(NAN), 4) << ',' << fmt(jnum(r.run, {"counts", "frames"}), 0) << ','
+        << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << ',' << fmt(jnum(r.run, {"counts", "segments"}), 0) << ','
+        << fmt(jnum(r.run, {"counts", "tracking_breaks"}), 0) << ',' << fmt(jnum(r.run, {"longest_segment_fraction"}), 4)
+        << ',' << fmt(r.wall_s, 3) << ',' << fmt(r.cpu_s, 3) << ',' << fmt(load, 1) << ',' << fmt(r.peak_rss_mb, 1);
+    for (const char* k : {"decode_s", "features_s", "matching_s", "ransac_s", "selection_s"})
+      csv << ',' << fmt(jnum(r.run, {"times", k}), 3);
+    csv << ',' << err << '\n';
+    md << "| " << r.input_name << " | " << r.method << " | " << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << " | "
+       << fmt(r.rpe_m_per_s.value_or(NAN), 4) << " | " << fmt(jnum(r.run, {"counts", "frames"}), 0) << " | "
+       << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << " | " << fmt(jnum(r.run, {"counts", "segments"}), 0) << " | "
+       << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "% | " << fmt(r.wall_s, 2) << " | "
+       << fmt(r.cpu_s, 2) << " | " << fmt(load, 0) << "% | " << fmt(r.peak_rss_mb, 0) << " | "
+       << (r.ok ? std::string("ok") : "failed: " + r.error) << " |\n";
+  }
+  std::ofstream(dir / "results.json") << all.dump(2) << '\n';
+  write_report(a, rows, gts, dir / "report.html");
+  std::size_t failed = 0;
+  for (const auto& r : rows) failed += !r.ok;
+  std::printf("%zu runs (%zu failed); wrote %s\n", rows.size(), failed, (dir / "report.html").string().c_str());
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app) {
+  auto a = std::make_shared<CompareArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "Run a matrix of methods on identical frames; tables (md, csv, json) and an HTML report");
+  cmd->add_option("INPUT", a->inputs, "Data-set folders or .oni files")->required();
+  cmd->add_option("--out", a->out_dir, "Output folder (results.md/.csv/.json, report.html, runs/)")->required();
+  cmd->add_option("--plan", a->plan, "JSON plan: {\"methods\": [{\"name\": ..., \"args\": [ifs run options]}]}");
+  cmd->add_option("--selectors", a->selectors, "Selectors to run (without --plan)")->delimiter(',')->capture_default_str();
+  cmd->add_option("--features", a->features, "Feature types to run (without --plan)")->delimiter(',')->capture_default_str();
+  cmd->add_option("--matchers", a->matchers, "Matchers to run (without --plan)")->delimiter(',')->capture_default_str();
+  cmd->add_option("--run-option", a->run_options, "An extra `ifs run` option for every method (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--map", a->map, "Fuse map.ply in every run (slower)");
+  add_source_options(*cmd, a->source);
+  cmd->callback([a] { run_compare(*a); });
+}
+
+}  // namespace ifs::cli
