@@ -283,7 +283,6 @@ std::string ifs_figures(const RunRow& r) {
     }
     SvgPlot p(520, 260, "Window of origin " + w[0] + ": inlier histogram (Fig. 4)", "frame", "inliers");
     p.fit({all, maxima, chosen, {{std::stod(w[0]), 0.0}}});
-    const double bw = all.size() + maxima.size() > 1 ? 0.8 * (p.str(), 1.0) : 0.8;
     double step = 1.0;
     if (all.size() + maxima.size() + chosen.size() > 1) {
       std::vector<double> xs;
@@ -292,7 +291,6 @@ std::string ifs_figures(const RunRow& r) {
       std::sort(xs.begin(), xs.end());
       step = xs[1] - xs[0];
     }
-    (void)bw;
     p.bars(all, 0.8 * step, "#9ab", "inliers");
     p.bars(maxima, 0.8 * step, "#d62728", "local maxima");
     p.bars(chosen, 0.8 * step, "#2ca02c", "chosen (furthest above threshold)");
@@ -377,17 +375,25 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
       }
     }
     if (gt && !series.empty()) {
-      const auto [ax, bx] = main_axes(*gt);
+      // The ground truth over the time the runs cover (an input may be a --first/--last range).
+      double t0 = 1e300, t1 = -1e300;
+      for (const auto& s : series)
+        if (!s.t_s.empty()) t0 = std::min(t0, s.t_s.front()), t1 = std::max(t1, s.t_s.back());
+      Trajectory gt_span;
+      for (const auto& p : *gt)
+        if (p.timestamp_s >= t0 - 0.02 && p.timestamp_s <= t1 + 0.02) gt_span.push_back(p);
+      if (gt_span.size() < 2) gt_span = *gt;
+      const auto [ax, bx] = main_axes(gt_span);
       const char* names = "xyz";
       SvgPlot top(520, 440, "Trajectories from above (aligned to the ground truth)", std::string(1, names[ax]) + " [m]",
                   std::string(1, names[bx]) + " [m]");
-      std::vector<std::vector<std::pair<double, double>>> all = {project(*gt, ax, bx)};
+      std::vector<std::vector<std::pair<double, double>>> all = {project(gt_span, ax, bx)};
       for (const auto& s : series) all.push_back(project(s.aligned, ax, bx));
       top.fit(all, true);
       top.line(all[0], "#000", 2.0, "ground truth");
       for (std::size_t i = 0; i < series.size(); ++i) top.line(all[i + 1], series_color(i), 1.3, series[i].label);
       SvgPlot iso(520, 440, "3D view (cabinet projection)", "", "");
-      std::vector<std::vector<std::pair<double, double>>> all3 = {oblique(*gt)};
+      std::vector<std::vector<std::pair<double, double>>> all3 = {oblique(gt_span)};
       for (const auto& s : series) all3.push_back(oblique(s.aligned));
       iso.fit(all3, true);
       iso.line(all3[0], "#000", 2.0, "ground truth");
