@@ -64,6 +64,7 @@ struct RunRow {
   json run;  ///< the run's run.json
   double wall_s = 0, cpu_s = 0, peak_rss_mb = 0;
   std::optional<double> rpe_m_per_s, rpe_deg_per_s;
+  std::optional<double> coverage;  ///< ground-truth path of the longest segment / of the whole run
   fs::path dir;
 };
 
@@ -328,12 +329,13 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
        }())
     << ").</p>\n";
   h << "<h2>Results (Table I)</h2>\n<table id=\"results\"><tr><th>input</th><th>method</th><th>ATE RMSE [m]</th>"
-       "<th>RPE [m/s]</th><th>RPE [deg/s]</th><th>frames</th><th>keyframes</th><th>segments</th><th>longest segment</th>"
+       "<th>RPE [m/s]</th><th>RPE [deg/s]</th><th>coverage</th><th>frames</th><th>keyframes</th><th>segments</th><th>longest segment</th>"
        "<th>wall [s]</th><th>CPU [s]</th><th>CPU load</th><th>peak RSS [MB]</th><th>status</th></tr>\n";
   for (const auto& r : rows) {
     h << "<tr><td class=\"l\">" << html_escape(r.input_name) << "</td><td class=\"l\">" << html_escape(r.method) << "</td>";
     h << "<td>" << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << "</td><td>" << fmt(r.rpe_m_per_s.value_or(NAN), 4)
-      << "</td><td>" << fmt(r.rpe_deg_per_s.value_or(NAN), 2) << "</td><td>" << fmt(jnum(r.run, {"counts", "frames"}), 0)
+      << "</td><td>" << fmt(r.rpe_deg_per_s.value_or(NAN), 2) << "</td><td>" << fmt(100 * r.coverage.value_or(NAN), 1)
+      << "%</td><td>" << fmt(jnum(r.run, {"counts", "frames"}), 0)
       << "</td><td>" << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << "</td><td>"
       << fmt(jnum(r.run, {"counts", "segments"}), 0) << "</td><td>"
       << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "%</td><td>" << fmt(r.wall_s, 2) << "</td><td>"
@@ -423,6 +425,33 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
   if (!out) throw InputError(path.string(), "write failed");
 }
 
+double gt_path_between(const Trajectory& gt, double t0, double t1) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < gt.size(); ++i)
+    if (gt[i - 1].timestamp_s >= t0 - 1e-6 && gt[i].timestamp_s <= t1 + 1e-6)
+      len += (gt[i].T_world_camera.translation() - gt[i - 1].T_world_camera.translation()).norm();
+  return len;
+}
+
+// The fraction of the ground-truth path (over the frames the run read) that its longest
+// segment spans: how much of the route one consistent model covers.
+std::optional<double> coverage_of(const RunRow& r, const Trajectory& gt) {
+  const auto frames = read_csv(r.dir / "frames.csv");
+  if (frames.size() < 2 || !r.run.contains("segments")) return std::nullopt;
+  std::map<std::size_t, double> t_of;
+  for (const auto& f : frames)
+    if (f.size() >= 2) t_of[std::stoul(f[0])] = std::stod(f[1]);
+  double best = 0.0;
+  for (const auto& seg : r.run["segments"]) {
+    const auto a = t_of.find(seg.value("first_frame", std::size_t(0))), b = t_of.find(seg.value("last_frame", std::size_t(0)));
+    if (a == t_of.end() || b == t_of.end()) continue;
+    best = std::max(best, gt_path_between(gt, a->second, b->second));
+  }
+  const double total = gt_path_between(gt, t_of.begin()->second, t_of.rbegin()->second);
+  if (!(total > 0.0)) return std::nullopt;
+  return std::min(1.0, best / total);
+}
+
 void run_compare(const CompareArgs& a) {
   if (a.inputs.empty()) throw InvalidArgument("ifs compare needs at least one INPUT");
   const std::vector<Method> methods = methods_of(a);
@@ -478,6 +507,7 @@ void run_compare(const CompareArgs& a) {
           // too few keyframes a second apart: no RPE
         }
       }
+      if (r.ok && gts[in]) r.coverage = coverage_of(r, *gts[in]);
       rows.push_back(std::move(r));
       progress.update(++done);
     }
@@ -487,12 +517,12 @@ void run_compare(const CompareArgs& a) {
   // Tables: CSV, JSON, Markdown.
   json all = json::array();
   std::ofstream csv(dir / "results.csv");
-  csv << "input,method,status,ate_rmse_m,rpe_m_per_s,rpe_deg_per_s,frames,keyframes,segments,breaks,"
+  csv << "input,method,status,ate_rmse_m,rpe_m_per_s,rpe_deg_per_s,coverage,frames,keyframes,segments,breaks,"
          "longest_segment_fraction,wall_s,cpu_s,cpu_load_pct,peak_rss_mb,decode_s,features_s,matching_s,ransac_s,"
          "selection_s,error\n";
   std::ofstream md(dir / "results.md");
-  md << "| input | method | ATE RMSE [m] | RPE [m/s] | frames | keyframes | segments | longest segment | wall [s] | "
-        "CPU [s] | CPU load | peak RSS [MB] | status |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| input | method | ATE RMSE [m] | RPE [m/s] | coverage | frames | keyframes | segments | longest segment | "
+        "wall [s] | CPU [s] | CPU load | peak RSS [MB] | status |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const double load = r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN;
     json j = {{"input", r.input},   {"method", r.method},           {"ok", r.ok},
@@ -501,6 +531,7 @@ void run_compare(const CompareArgs& a) {
     j["ate_rmse_m"] = r.run.contains("ate") ? r.run["ate"]["rmse_m"] : json(nullptr);
     j["rpe_m_per_s"] = r.rpe_m_per_s ? json(*r.rpe_m_per_s) : json(nullptr);
     j["rpe_deg_per_s"] = r.rpe_deg_per_s ? json(*r.rpe_deg_per_s) : json(nullptr);
+    j["coverage"] = r.coverage ? json(*r.coverage) : json(nullptr);
     if (r.ok) {
       j["counts"] = r.run["counts"];
       j["times"] = r.run["times"];
@@ -512,7 +543,8 @@ void run_compare(const CompareArgs& a) {
     std::replace(err.begin(), err.end(), ',', ';');
     csv << r.input_name << ',' << r.method << ',' << (r.ok ? "ok" : "failed") << ','
         << fmt(jnum(r.run, {"ate", "rmse_m"}), 6) << ',' << fmt(r.rpe_m_per_s.value_or(NAN), 6) << ','
-        << fmt(r.rpe_deg_per_s.value_or(NAN), 4) << ',' << fmt(jnum(r.run, {"counts", "frames"}), 0) << ','
+        << fmt(r.rpe_deg_per_s.value_or(NAN), 4) << ',' << fmt(r.coverage.value_or(NAN), 4) << ','
+        << fmt(jnum(r.run, {"counts", "frames"}), 0) << ','
         << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << ',' << fmt(jnum(r.run, {"counts", "segments"}), 0) << ','
         << fmt(jnum(r.run, {"counts", "tracking_breaks"}), 0) << ',' << fmt(jnum(r.run, {"longest_segment_fraction"}), 4)
         << ',' << fmt(r.wall_s, 3) << ',' << fmt(r.cpu_s, 3) << ',' << fmt(load, 1) << ',' << fmt(r.peak_rss_mb, 1);
@@ -520,7 +552,8 @@ void run_compare(const CompareArgs& a) {
       csv << ',' << fmt(jnum(r.run, {"times", k}), 3);
     csv << ',' << err << '\n';
     md << "| " << r.input_name << " | " << r.method << " | " << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << " | "
-       << fmt(r.rpe_m_per_s.value_or(NAN), 4) << " | " << fmt(jnum(r.run, {"counts", "frames"}), 0) << " | "
+       << fmt(r.rpe_m_per_s.value_or(NAN), 4) << " | " << fmt(100 * r.coverage.value_or(NAN), 1) << "% | "
+       << fmt(jnum(r.run, {"counts", "frames"}), 0) << " | "
        << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << " | " << fmt(jnum(r.run, {"counts", "segments"}), 0) << " | "
        << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "% | " << fmt(r.wall_s, 2) << " | "
        << fmt(r.cpu_s, 2) << " | " << fmt(load, 0) << "% | " << fmt(r.peak_rss_mb, 0) << " | "

@@ -16,6 +16,7 @@ void add_record_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 
 }  // namespace ifs::cli

@@ -22,6 +22,7 @@ constexpr AddCommand kCommands[] = {
     ifs::cli::add_record_command,
     ifs::cli::add_eval_command,
     ifs::cli::add_compare_command,
+    ifs::cli::add_demo_command,
     ifs::cli::add_synth_command,
 };
 

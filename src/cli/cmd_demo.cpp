@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// `ifs demo`: the canine hallway trials (or the user's recordings), IFS and the baselines on
+// each, and the report.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <ifs/core/error.hpp>
+
+#include "commands.hpp"
+
+namespace ifs::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct DemoArgs {
+  std::vector<std::string> inputs;
+  std::string out_dir = "out/demo";
+  std::vector<std::string> trials = {"slow1", "medium1", "fast1"};
+  double length_m = 20.0;
+  std::vector<std::string> selectors = {"ifs", "consecutive", "sharpness"};
+};
+
+// Runs this ifs with `args`; stdout and stderr go through.
+void run_self(const std::vector<std::string>& args) {
+  std::vector<std::string> store = args;
+  std::vector<char*> argv;
+  std::string self = "/proc/self/exe";
+  argv.push_back(self.data());
+  for (auto& s : store) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("ifs demo: fork failed");
+  if (pid == 0) {
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string cmd = "ifs";
+    for (const auto& a : args) cmd += " " + a;
+    throw std::runtime_error("ifs demo: '" + cmd + "' failed");
+  }
+}
+
+void run_demo(const DemoArgs& a) {
+  const fs::path dir(a.out_dir);
+  fs::create_directories(dir);
+  std::vector<std::string> inputs = a.inputs;
+  if (inputs.empty()) {
+    std::vector<std::string> trials = a.trials;
+    if (trials.size() == 1 && trials[0] == "all")
+      trials = {"slow1", "slow2", "medium1", "medium2", "fast1", "fast2", "cart"};
+    char len[32];
+    std::snprintf(len, sizeof len, "%g", a.length_m);
+    for (const auto& t : trials) {
+      const fs::path data = dir / "hallway" / (t + "-" + len + "m");
+      if (!fs::exists(data / "rgb.txt")) {
+        std::printf("generating the %s hallway trial (%s m) in %s\n", t.c_str(), len, data.string().c_str());
+        std::fflush(stdout);
+        run_self({"synth", "hallway", "--trial", t, "--length", len, "--out", data.string()});
+      }
+      inputs.push_back(data.string());
+    }
+  }
+  std::string sel;
+  for (const auto& s : a.selectors) sel += (sel.empty() ? "" : ",") + s;
+  std::printf("running %s on %zu input(s)\n", sel.c_str(), inputs.size());
+  std::fflush(stdout);
+  std::vector<std::string> args = {"compare"};
+  for (const auto& i : inputs) args.push_back(i);
+  for (const std::string x : {"--selectors", sel.c_str(), "--out", (dir / "report").string().c_str()}) args.push_back(x);
+  run_self(args);
+  std::printf("report: %s\ntables: %s\n", fs::absolute(dir / "report" / "report.html").string().c_str(),
+              fs::absolute(dir / "report" / "results.md").string().c_str());
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& app) {
+  auto a = std::make_shared<DemoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Generate the canine hallway trials (or take your recordings), run IFS and the baselines, write the report");
+  cmd->add_option("INPUT", a->inputs, "Your data-set folders or .oni files (default: generated hallway trials)");
+  cmd->add_option("--out", a->out_dir, "Output folder")->capture_default_str();
+  cmd->add_option("--trials", a->trials, "Hallway trials: slow1 slow2 medium1 medium2 fast1 fast2 cart, or all")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--length", a->length_m, "Hallway length walked [m] (the paper: 44)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--selectors", a->selectors, "Selectors to compare")->delimiter(',')->capture_default_str();
+  cmd->callback([a] { run_demo(*a); });
+}
+
+}  // namespace ifs::cli
