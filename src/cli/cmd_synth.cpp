@@ -118,8 +118,8 @@ nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames) {
                {"mount_pitch_up_deg", g.mount_pitch_rad * r2d},
                {"model",
                 "stride f = 1.6 + 0.5 v Hz; roll (4 + 3 v) deg sin(2 pi f t + phase); pitch (0.6 + 0.4 v) deg and "
-                "bounce 0.01 v m at 2 f; sway 0.015 v m, yaw 0.5 v deg in phase with roll; v >= 2: 0.35 m from the "
-                "right wall, 10 deg crab"}};
+                "bounce 0.01 v m at 2 f; sway 0.015 v m, yaw 0.5 v deg in phase with roll; v >= 2: 0.25 m from the "
+                "right wall, 15 deg crab"}};
   j["sensor"] = {{"width", s.width},
                  {"height", s.height},
                  {"hfov_deg", s.hfov_deg},

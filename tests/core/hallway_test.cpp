@@ -154,7 +154,7 @@ TEST(Hallway, DepthRangeRulesWithNoise) {
   const HallwayRenderer r(hall, sensor, 11);
   // The fast trial runs close to the right wall: part of the view is inside the minimum range.
   const GaitModel g = GaitModel::for_speed(*trial_speed("fast1"), false, 11, hall);
-  EXPECT_NEAR(g.lateral_m, -(hall.width_m / 2 - 0.35), 1e-12);
+  EXPECT_NEAR(g.lateral_m, -(hall.width_m / 2 - 0.25), 1e-12);
   std::size_t too_close = 0, zeros_for_close = 0, valid = 0;
   for (double t : {0.5, 1.3, 2.9}) {
     const HallwayFrame f = r.render(g, t, 5);

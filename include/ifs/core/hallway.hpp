@@ -59,8 +59,8 @@ struct HallwaySpec {
   double height_m = 2.5;
   double start_margin_m = 2.5;  ///< hallway behind the start (the sensor looks back at it)
   double end_margin_m = 1.5;
-  /// The long plain stretch: walls without doors, posters or plates, a plastered ceiling
-  /// without tiles or lights. Negative start: 0.55 * length; length clipped to the hallway.
+  /// The long plain stretch: walls without doors, posters or plates (paint and scuffs only),
+  /// and no ceiling lights (the tile grid goes on). Negative start: 0.55 * length; length clipped to the hallway.
   double featureless_start_m = -1.0;
   double featureless_length_m = 7.0;
   double door_spacing_m = 6.0;   ///< doors on each wall (the right wall's offset by half)
@@ -122,9 +122,9 @@ inline std::optional<double> trial_speed(const std::string& name) {
 ///   stride frequency f = 1.6 + 0.5 v Hz       roll     A_r sin(w t + p),  A_r = 4 + 3 v deg
 ///   pitch  A_p cos(2 (w t + p)), A_p = 0.6 + 0.4 v deg   bounce A_b cos(2 (w t + p)), A_b = 0.01 v m
 ///   sway   A_s sin(w t + p),     A_s = 0.015 v m         yaw    A_y sin(w t + p),      A_y = 0.5 v deg
-/// with w = 2 pi f. Fast trials (v >= 2 m/s) run close to the right wall (0.35 m from it),
-/// the body crabbing 10 deg towards it, so the sensor sees the wall inside its minimum range;
-/// slower trials keep to the middle with a slow 8 cm meander. The cart has no gait.
+/// with w = 2 pi f. Fast trials (v >= 2 m/s) run close to the right wall (the sensor 0.25 m from
+/// it, the dog's flank a hand from it), the body crabbing 15 deg towards it, so part of the view
+/// is inside the minimum range; slower trials keep to the middle with a slow 8 cm meander. The cart has no gait.
 /// The sensor sits on the harness at mount_height, looking back along -x and pitched up by
 /// mount_pitch. Seeded: the gait phase p, the meander's phase and a +-5 % amplitude factor.
 struct GaitModel {
@@ -165,9 +165,9 @@ struct GaitModel {
       g.meander_amp_m = 0.03;
     }
     if (g.gait && v >= 2.0) {  // close to the right wall (y = -width / 2), crabbing towards it
-      g.lateral_m = -(hall.width_m / 2.0 - 0.35);
+      g.lateral_m = -(hall.width_m / 2.0 - 0.25);
       g.meander_amp_m = 0.04;
-      g.crab_rad = deg2rad(10.0);
+      g.crab_rad = deg2rad(15.0);
     }
     return g;
   }
@@ -538,24 +538,20 @@ class HallwayRenderer {
     r = gray * tint_r, g = gray, b = gray * tint_b;
   }
 
-  /// Ceiling: acoustic tiles on a grid with lights; plaster in the plain stretch.
+  /// Ceiling: acoustic tiles on a grid with lights; the plain stretch has only the tiles.
   void ceiling(double x, double y, bool plain, float& r, float& g, float& b) const {
     const float n = sample(fine_, x * 120.0 + 11.0, y * 120.0 + 5.0);
     float gray;
-    if (plain) {
-      gray = 0.86f * (1.0f + 0.02f * n + 0.03f * sample(coarse_, x * 15.0, y * 15.0));
+    long k = 0;
+    const double lx = local(x, 0.0, hall_.light_spacing_m, k);  // a light centred on each multiple
+    const double ldx = std::min(lx, hall_.light_spacing_m - lx);
+    if (!plain && ldx < 0.3 && std::abs(y) < 0.6) {
+      gray = (ldx > 0.27 || std::abs(y) > 0.57) ? 0.6f : 1.0f;
     } else {
-      long k = 0;
-      const double lx = local(x, 0.0, hall_.light_spacing_m, k);  // a light centred on each multiple
-      const double ldx = std::min(lx, hall_.light_spacing_m - lx);
-      if (ldx < 0.3 && std::abs(y) < 0.6) {
-        gray = (ldx > 0.27 || std::abs(y) > 0.57) ? 0.6f : 1.0f;
-      } else {
-        long ti = 0, tj = 0;
-        const double tx = local(x, 0.0, hall_.tile_m, ti), ty = local(y, 0.0, hall_.tile_m, tj);
-        const bool line = tx < 0.015 || ty < 0.015;
-        gray = line ? 0.58f : 0.84f * (1.0f + 0.05f * n);
-      }
+      long ti = 0, tj = 0;
+      const double tx = local(x, 0.0, hall_.tile_m, ti), ty = local(y, 0.0, hall_.tile_m, tj);
+      const bool line = tx < 0.015 || ty < 0.015;
+      gray = line ? 0.58f : 0.84f * (1.0f + 0.05f * n);
     }
     r = gray, g = gray, b = gray * 0.98f;
   }
