@@ -80,7 +80,7 @@ void run_demo(const DemoArgs& a) {
   std::fflush(stdout);
   std::vector<std::string> args = {"compare"};
   for (const auto& i : inputs) args.push_back(i);
-  for (const std::string x : {"--selectors", sel.c_str(), "--out", (dir / "report").string().c_str()}) args.push_back(x);
+  args.insert(args.end(), {"--selectors", sel, "--out", (dir / "report").string()});
   run_self(args);
   std::printf("report: %s\ntables: %s\n", fs::absolute(dir / "report" / "report.html").string().c_str(),
               fs::absolute(dir / "report" / "results.md").string().c_str());

@@ -107,3 +107,23 @@ TEST_F(CompareCli, ReportRendersInHeadlessChromium) {
 
 }  // namespace
 }  // namespace ifs::test
+
+namespace ifs::test {
+namespace {
+
+TEST(DemoCli, GeneratesAHallwayTrialRunsTheSelectorsAndWritesTheReport) {
+  const std::filesystem::path out = scratch("demo");
+  const CliResult r = run_ifs("demo --trials medium1 --length 3 --selectors ifs,consecutive --out " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out / "hallway" / "medium1-3m" / "groundtruth.txt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "report" / "report.html"));
+  std::ifstream js(out / "report" / "results.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_TRUE(j[0]["ok"]) << j[0]["error"];
+  EXPECT_TRUE(j[0]["coverage"].is_number());
+}
+
+}  // namespace
+}  // namespace ifs::test
