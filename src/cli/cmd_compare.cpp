@@ -100,6 +100,7 @@ std::vector<std::string> source_args(const SourceOptions& o) {
   if (!o.intrinsics.empty()) add("--intrinsics", o.intrinsics);
   if (!o.color_intrinsics.empty()) add("--color-intrinsics", o.color_intrinsics);
   if (o.depth_scale) add("--depth-scale", d(*o.depth_scale));
+  if (o.depth_filter != "none") add("--depth-filter", o.depth_filter);
   if (o.gait_blur) {
     if (o.gait_blur->empty())
       a.push_back("--gait-blur");

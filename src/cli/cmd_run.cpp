@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <deque>
+#include <functional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +24,7 @@
 
 #include <ifs/core/alignment.hpp>
 #include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/core/dense_registration.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/core/feature_store.hpp>
 #include <ifs/core/pipeline.hpp>
@@ -65,6 +67,9 @@ struct RunArgs {
   bool no_map = false;
   bool quiet = false;
   bool full_matrix = false;
+  std::string estimator = "ransac";
+  std::string dense = "gicp";
+  int dense_points = CloudSettings{}.max_points;
 };
 
 /// Everything a run produced, written to the output folder at the end.
@@ -120,8 +125,83 @@ SharpnessSelector make_selector<SharpnessSelector>(const RunArgs& a) {
   return SharpnessSelector{a.sharpness_level};
 }
 
-template <class Selector, class Matcher>
-void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord& rec, VoxelMap* map) {
+// The CLI composes the pipeline at run time; the policies it picks are type-erased here so
+// that each selector is instantiated once (library users compose them statically).
+struct AnyExtractor {
+  std::function<FrameFeatures(const Frame&)> fn;
+  FrameFeatures extract(const Frame& f) const { return fn(f); }
+};
+struct AnyMatcher {
+  std::function<std::vector<Match>(const FrameFeatures&, const FrameFeatures&)> fn;
+  std::vector<Match> match(const FrameFeatures& a, const FrameFeatures& b) const { return fn(a, b); }
+};
+struct AnyEstimator {
+  std::function<RigidResult(const Correspondences&, const FrameFeatures&, const FrameFeatures&)> fn;
+  RigidResult estimate(const Correspondences& c) const { return fn(c, FrameFeatures{}, FrameFeatures{}); }
+  RigidResult estimate(const Correspondences& c, const FrameFeatures& o, const FrameFeatures& k) const {
+    return fn(c, o, k);
+  }
+};
+
+AnyMatcher make_matcher(const RunArgs& a) {
+  MatcherSettings ms;
+  ms.ratio = a.ratio;
+  ms.mutual = a.mutual;
+  if (a.matcher == "flann") {
+    FlannSettings f;
+    f.matching = ms;
+    auto m = std::make_shared<FlannMatcher>(f);
+    return {[m](const FrameFeatures& x, const FrameFeatures& y) { return m->match(x, y); }};
+  }
+  if (a.matcher == "bf") {
+    BruteForceMatcher bf;
+    bf.settings = ms;
+    return {[bf](const FrameFeatures& x, const FrameFeatures& y) { return bf.match(x, y); }};
+  }
+  throw InvalidArgument("--matcher '" + a.matcher + "': expected bf or flann");
+}
+
+template <class Dense>
+void make_dense(const RunArgs& a, const RansacSettings& rs, std::shared_ptr<FeatureExtractor> fx, AnyExtractor& ex,
+                AnyEstimator& est) {
+  Dense d;
+  d.settings.cloud.max_points = a.dense_points;
+  auto cloud = std::make_shared<Dense>(d);
+  ex.fn = [fx, cloud](const Frame& f) {
+    FrameFeatures out = fx->extract(f);
+    if (!f.depth.empty()) out.dense = std::make_shared<const PreparedCloud>(cloud->make_cloud(f));
+    return out;
+  };
+  auto e = std::make_shared<DenseEstimator<Dense>>(d, RansacSvdEstimator(rs),
+                                                   a.estimator == "hybrid" ? DenseMode::kHybrid : DenseMode::kDenseOnly);
+  est.fn = [e](const Correspondences& c, const FrameFeatures& o, const FrameFeatures& k) { return e->estimate(c, o, k); };
+}
+
+// The estimators `--estimator` names (and, for hybrid, `--dense`): an explicit table.
+void make_registration(const RunArgs& a, const FeatureSettings& fs_settings, const RansacSettings& rs,
+                       AnyExtractor& ex, AnyEstimator& est) {
+  auto fx = std::make_shared<FeatureExtractor>(fs_settings);
+  if (a.estimator == "ransac") {
+    ex.fn = [fx](const Frame& f) { return fx->extract(f); };
+    RansacSvdEstimator r(rs);
+    est.fn = [r](const Correspondences& c, const FrameFeatures&, const FrameFeatures&) { return r.estimate(c); };
+    return;
+  }
+  const std::string dense = a.estimator == "hybrid" ? a.dense : a.estimator;
+  if (dense == "icp")
+    make_dense<IcpPointToPoint>(a, rs, fx, ex, est);
+  else if (dense == "plane-icp")
+    make_dense<IcpPointToPlane>(a, rs, fx, ex, est);
+  else if (dense == "gicp")
+    make_dense<GeneralizedIcp>(a, rs, fx, ex, est);
+  else if (a.estimator == "hybrid")
+    throw InvalidArgument("--dense '" + a.dense + "': expected icp, plane-icp or gicp");
+  else
+    throw InvalidArgument("--estimator '" + a.estimator + "': expected ransac, icp, plane-icp, gicp or hybrid");
+}
+
+template <class Selector>
+void run_with_selector(FrameSource& src, const RunArgs& a, RunRecord& rec, VoxelMap* map) {
   FeatureSettings fs_settings;
   fs_settings.type = parse_feature_type(a.features);
   fs_settings.max_features = a.max_features;
@@ -136,10 +216,11 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
   ps.window_size = a.window;
   ps.keep_keyframe_pixels = map != nullptr;
 
-  Pipeline<PushOnly, WindowFeatureStore<FeatureExtractor>, Matcher, Selector> p(
-      PushOnly{}, WindowFeatureStore<FeatureExtractor>(FeatureExtractor(fs_settings)), std::move(matcher),
-      make_selector<Selector>(a), RansacSvdEstimator(rs), ps);
-
+  AnyExtractor ex;
+  AnyEstimator est;
+  make_registration(a, fs_settings, rs, ex, est);
+  Pipeline<PushOnly, WindowFeatureStore<AnyExtractor>, AnyMatcher, Selector, AnyEstimator> p(
+      PushOnly{}, WindowFeatureStore<AnyExtractor>(ex), make_matcher(a), make_selector<Selector>(a), est, ps);
   auto take = [&](StepOutput&& o) {
     for (auto& k : o.keyframes) {
       if (map) map->add(k.frame, k.T_world_camera);
@@ -167,7 +248,7 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
         c.origin.push_back(prev->points[std::size_t(x.query)]);
         c.candidate.push_back(feats->points[std::size_t(x.train)]);
       }
-      rec.matrix.push_back({int(prev->frame_index), int(feats->frame_index), p.estimator.estimate(c).inliers});
+      rec.matrix.push_back({int(prev->frame_index), int(feats->frame_index), p.estimator.estimate(c, *prev, *feats).inliers});
     }
     recent.push_back(feats);
     if (recent.size() > a.window) recent.pop_front();
@@ -189,24 +270,6 @@ void run_pipeline(FrameSource& src, Matcher matcher, const RunArgs& a, RunRecord
   progress.finish();
   rec.total_s = std::chrono::duration<double>(Clock::now() - start).count();
   rec.stages = p.times();
-}
-
-template <class Selector>
-void run_with_selector(FrameSource& src, const RunArgs& a, RunRecord& rec, VoxelMap* map) {
-  MatcherSettings ms;
-  ms.ratio = a.ratio;
-  ms.mutual = a.mutual;
-  if (a.matcher == "flann") {
-    FlannSettings f;
-    f.matching = ms;
-    run_pipeline<Selector>(src, FlannMatcher(f), a, rec, map);
-  } else if (a.matcher == "bf") {
-    BruteForceMatcher bf;
-    bf.settings = ms;
-    run_pipeline<Selector>(src, bf, a, rec, map);
-  } else {
-    throw InvalidArgument("--matcher '" + a.matcher + "': expected flann or bf");
-  }
 }
 
 using RunFn = void (*)(FrameSource&, const RunArgs&, RunRecord&, VoxelMap*);
@@ -236,10 +299,11 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
   }
   {
     std::ofstream out(dir / "keyframes.txt");
-    out << "# frame_index timestamp_s segment inliers_to_previous rmse_m\n";
+    out << "# frame_index timestamp_s segment inliers_to_previous rmse_m path\n";
     for (const auto& k : rec.keyframes)
       out << k.frame.index << ' ' << std::fixed << std::setprecision(6) << k.frame.timestamp_s << ' ' << k.segment
-          << ' ' << (k.segment_start ? 0 : k.registration.inliers) << ' ' << k.registration.inlier_rmse_m << '\n';
+          << ' ' << (k.segment_start ? 0 : k.registration.inliers) << ' ' << k.registration.inlier_rmse_m << ' '
+          << (k.segment_start ? "start" : k.registration.method) << '\n';
   }
   {
     std::vector<FrameRecord> frames = rec.frames;
@@ -323,7 +387,10 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"min_depth_m", a.source.min_depth_m ? nlohmann::json(*a.source.min_depth_m) : nlohmann::json(nullptr)},
                      {"max_depth_m", a.source.max_depth_m ? nlohmann::json(*a.source.max_depth_m) : nlohmann::json(nullptr)},
                      {"voxel_m", a.voxel_m},
-                     {"full_matrix", a.full_matrix}};
+                     {"full_matrix", a.full_matrix},
+                     {"estimator", a.estimator},
+                     {"dense", a.dense},
+                     {"dense_points", a.dense_points}};
   std::size_t registered = 0;
   for (const auto& f : rec.frames) registered += f.segment >= 0 && f.selected;
   j["counts"] = {{"frames", rec.frames_read},
@@ -407,6 +474,14 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--matcher", a->matcher, "bf (brute force: fastest for binary descriptors) | flann (LSH / KD-tree)")->capture_default_str();
   cmd->add_option("--ratio", a->ratio, "Lowe's ratio test")->capture_default_str();
   cmd->add_flag("--mutual", a->mutual, "Keep only mutual nearest-neighbour matches");
+  cmd->add_option("--estimator", a->estimator,
+                 "ransac (descriptor matches + RANSAC/SVD) | icp | plane-icp | gicp (dense, from identity) | "
+                 "hybrid (RANSAC refined by --dense; dense alone when RANSAC fails)")
+      ->capture_default_str();
+  cmd->add_option("--dense", a->dense, "The hybrid's refinement: icp | plane-icp | gicp")->capture_default_str();
+  cmd->add_option("--dense-points", a->dense_points, "Point budget of the dense clouds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--ransac-threshold", a->ransac_threshold_m, "RANSAC inlier distance [m] (published: 0.03-0.065)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--ransac-iterations", a->ransac_iterations, "RANSAC hypotheses at most")->capture_default_str()

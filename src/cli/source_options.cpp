@@ -16,6 +16,7 @@
 #include <ifs/core/decorators.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/core/gait_blur.hpp>
+#include <ifs/opencv/depth_filters.hpp>
 #include <ifs/opencv/folder_sources.hpp>
 #ifdef IFS_HAVE_OPENNI2
 #include <ifs/openni2/oni.hpp>
@@ -51,6 +52,9 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
       ->group("Input");
   cmd.add_option("--depth-scale", o.depth_scale, "Raw depth units per metre (TUM: 5000, mm: 1000)")
       ->check(CLI::PositiveNumber)
+      ->group("Input");
+  cmd.add_option("--depth-filter", o.depth_filter, "Depth filter: none | median | bilateral (holes stay holes)")
+      ->capture_default_str()
       ->group("Input");
   cmd.add_option("--gait-blur", o.gait_blur,
                  "Synthetic gait motion blur on color: sharp at the roll inflection points, most blurred "
@@ -141,6 +145,11 @@ std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceOp
         throw InvalidArgument("--gait-blur '" + *o.gait_blur + "': expected FREQ_HZ,MAX_BLUR_PX (e.g. 1,24)");
     }
     src = std::make_unique<GaitBlurSource>(std::move(src), g);
+  }
+  if (o.depth_filter != "none") {
+    DepthFilterSettings f;
+    f.kind = parse_depth_filter(o.depth_filter);
+    src = std::make_unique<DepthFilterSource>(std::move(src), f);
   }
   if (o.min_depth_m || o.max_depth_m) {
     src = std::make_unique<DepthRangeSource>(std::move(src), o.min_depth_m.value_or(0.0),

@@ -26,7 +26,8 @@ struct SourceOptions {
   std::string intrinsics;  ///< "fx,fy,cx,cy", a TUM name (fr1|fr2|fr3) or a file
   std::optional<double> depth_scale;
   std::string color_intrinsics;  ///< "fx,fy,cx,cy" of an unregistered color camera, or "registered"
-  std::optional<std::string> gait_blur;  ///< set: apply gait blur; "" defaults or "FREQ_HZ,MAX_BLUR_PX"
+  std::optional<std::string> gait_blur;
+  std::string depth_filter = "none";  ///< none | median | bilateral  ///< set: apply gait blur; "" defaults or "FREQ_HZ,MAX_BLUR_PX"
 };
 
 /// Adds --first --last --stride --min-depth --max-depth --fps --intrinsics --depth-scale --gait-blur.

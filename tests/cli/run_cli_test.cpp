@@ -105,6 +105,23 @@ TEST(RunCli, RunsOnOniTumAndPoseListInputs) {
   EXPECT_EQ(j["counts"]["frames"], 5);
 }
 
+TEST(RunCli, DenseEstimatorsAndDepthFiltersAreSelectable) {
+  for (const char* e : {"icp", "plane-icp", "gicp", "hybrid"}) {
+    const fs::path out = scratch(std::string("run-est-") + e);
+    const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 39 --no-map --estimator " + e +
+                                " --depth-filter median --out " + q(out));
+    ASSERT_EQ(r.exit_code, 0) << e << ": " << r.err;
+    EXPECT_GE(read_tum((out / "trajectory.tum").string()).size(), 2u) << e;
+    const std::string kf = slurp(out / "keyframes.txt");
+    EXPECT_NE(kf.find(std::string(e) == "hybrid" ? "ransac+icp" : " icp\n"), std::string::npos) << e << "\n" << kf;
+  }
+  const CliResult bad = run_ifs("run " + q(data("7scenes-seq")) + " --estimator ndt --out " + q(scratch("run-est-bad")));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--estimator 'ndt'"), std::string::npos) << bad.err;
+  const CliResult badf = run_ifs("run " + q(data("7scenes-seq")) + " --depth-filter gauss --out " + q(scratch("run-f-bad")));
+  EXPECT_EQ(badf.exit_code, 2);
+}
+
 TEST(RunCli, AWindowLargerThanTheSequenceStillRuns) {
   const fs::path out = scratch("run-big-window");
   const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 9 --window 100 --no-map --out " + q(out));

@@ -258,7 +258,10 @@ class Pipeline {
       c.origin.push_back(origin_->features->points[std::size_t(m.query)]);
       c.candidate.push_back(cand.features->points[std::size_t(m.train)]);
     }
-    cand.last_result = estimator.estimate(c);
+    if constexpr (has_frame_estimate<Estimator>::value)
+      cand.last_result = estimator.estimate(c, *origin_->features, *cand.features);
+    else
+      cand.last_result = estimator.estimate(c);
     times_.matching_s += std::chrono::duration<double>(t1 - t0).count();
     times_.ransac_s += seconds_since(t1);
     ++times_.registrations;
@@ -385,6 +388,13 @@ class Pipeline {
     store.release(e.frame.index);
     e.frame = Frame{};
   }
+
+  template <class E, class = void>
+  struct has_frame_estimate : std::false_type {};
+  template <class E>
+  struct has_frame_estimate<E, std::void_t<decltype(std::declval<const E&>().estimate(
+                                   std::declval<const Correspondences&>(), std::declval<const FrameFeatures&>(),
+                                   std::declval<const FrameFeatures&>()))>> : std::true_type {};
 
   template <class S, class = void>
   struct has_name : std::false_type {};

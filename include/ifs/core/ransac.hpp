@@ -54,12 +54,16 @@ struct RigidResult {
   int iterations = 0;
   std::vector<int> inlier_indices;
   const char* failure = "";  ///< why the result is invalid ("" when valid)
+  const char* method = "ransac";  ///< the path that produced it (hybrid: "ransac+icp", "icp", ...)
 };
 
 /// RANSAC + SVD rigid estimator (a RigidEstimator policy).
 ///
 /// RigidEstimator contract (a pipeline's Estimator provides):
 ///   RigidResult estimate(const Correspondences& c) const;   // required
+///   RigidResult estimate(const Correspondences& c, const FrameFeatures& origin,
+///                        const FrameFeatures& candidate) const;  // optional: preferred when present
+///                                                               //   (dense estimators need the frames)
 ///   int min_correspondences() const;                         // optional (default 3)
 class RansacSvdEstimator {
  public:
