@@ -33,6 +33,7 @@
 #include <ifs/core/tum_io.hpp>
 #include <ifs/flann/flann_matcher.hpp>
 #include <ifs/opencv/feature_extractor.hpp>
+#include <ifs/opencv/klt.hpp>
 
 #include "commands.hpp"
 #include "source_options.hpp"
@@ -68,6 +69,7 @@ struct RunArgs {
   bool quiet = false;
   bool full_matrix = false;
   std::string estimator = "ransac";
+  std::string correspondence = "descriptors";
   std::string dense = "gicp";
   int dense_points = CloudSettings{}.max_points;
 };
@@ -167,9 +169,13 @@ void make_dense(const RunArgs& a, const RansacSettings& rs, std::shared_ptr<Feat
   Dense d;
   d.settings.cloud.max_points = a.dense_points;
   auto cloud = std::make_shared<Dense>(d);
-  ex.fn = [fx, cloud](const Frame& f) {
+  const bool keep_frame = a.correspondence == "klt";
+  ex.fn = [fx, cloud, keep_frame](const Frame& f) {
     FrameFeatures out = fx->extract(f);
-    if (!f.depth.empty()) out.dense = std::make_shared<const PreparedCloud>(cloud->make_cloud(f));
+    auto data = std::make_shared<DenseData>();
+    if (!f.depth.empty()) data->cloud = std::make_shared<const PreparedCloud>(cloud->make_cloud(f));
+    if (keep_frame) data->frame = f;
+    out.dense = std::move(data);
     return out;
   };
   auto e = std::make_shared<DenseEstimator<Dense>>(d, RansacSvdEstimator(rs),
@@ -181,23 +187,43 @@ void make_dense(const RunArgs& a, const RansacSettings& rs, std::shared_ptr<Feat
 void make_registration(const RunArgs& a, const FeatureSettings& fs_settings, const RansacSettings& rs,
                        AnyExtractor& ex, AnyEstimator& est) {
   auto fx = std::make_shared<FeatureExtractor>(fs_settings);
+  if (a.correspondence != "descriptors" && a.correspondence != "klt")
+    throw InvalidArgument("--correspondence '" + a.correspondence + "': expected descriptors or klt");
   if (a.estimator == "ransac") {
-    ex.fn = [fx](const Frame& f) { return fx->extract(f); };
+    const bool keep_frame = a.correspondence == "klt";
+    ex.fn = [fx, keep_frame](const Frame& f) {
+      FrameFeatures out = fx->extract(f);
+      if (keep_frame) out.dense = std::make_shared<DenseData>(DenseData{nullptr, f});
+      return out;
+    };
     RansacSvdEstimator r(rs);
     est.fn = [r](const Correspondences& c, const FrameFeatures&, const FrameFeatures&) { return r.estimate(c); };
-    return;
+  } else {
+    const std::string dense = a.estimator == "hybrid" ? a.dense : a.estimator;
+    if (dense == "icp")
+      make_dense<IcpPointToPoint>(a, rs, fx, ex, est);
+    else if (dense == "plane-icp")
+      make_dense<IcpPointToPlane>(a, rs, fx, ex, est);
+    else if (dense == "gicp")
+      make_dense<GeneralizedIcp>(a, rs, fx, ex, est);
+    else if (a.estimator == "hybrid")
+      throw InvalidArgument("--dense '" + a.dense + "': expected icp, plane-icp or gicp");
+    else
+      throw InvalidArgument("--estimator '" + a.estimator + "': expected ransac, icp, plane-icp, gicp or hybrid");
   }
-  const std::string dense = a.estimator == "hybrid" ? a.dense : a.estimator;
-  if (dense == "icp")
-    make_dense<IcpPointToPoint>(a, rs, fx, ex, est);
-  else if (dense == "plane-icp")
-    make_dense<IcpPointToPlane>(a, rs, fx, ex, est);
-  else if (dense == "gicp")
-    make_dense<GeneralizedIcp>(a, rs, fx, ex, est);
-  else if (a.estimator == "hybrid")
-    throw InvalidArgument("--dense '" + a.dense + "': expected icp, plane-icp or gicp");
-  else
-    throw InvalidArgument("--estimator '" + a.estimator + "': expected ransac, icp, plane-icp, gicp or hybrid");
+  if (a.correspondence == "klt") {
+    // Shi-Tomasi corners of the origin tracked into the candidate (KLT, forward-backward
+    // checked) replace the descriptor matches; the estimator is the one chosen above.
+    const KltTracker klt;
+    est.fn = [klt, inner = est.fn](const Correspondences&, const FrameFeatures& o, const FrameFeatures& k) {
+      const DenseData* od = dense_data(o);
+      const DenseData* kd = dense_data(k);
+      const Correspondences c = od && kd && !od->frame.color.empty() && !kd->frame.color.empty()
+                                    ? klt.track(od->frame, kd->frame)
+                                    : Correspondences{};
+      return inner(c, o, k);
+    };
+  }
 }
 
 template <class Selector>
@@ -389,6 +415,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"voxel_m", a.voxel_m},
                      {"full_matrix", a.full_matrix},
                      {"estimator", a.estimator},
+                     {"correspondence", a.correspondence},
                      {"dense", a.dense},
                      {"dense_points", a.dense_points}};
   std::size_t registered = 0;
@@ -477,6 +504,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--estimator", a->estimator,
                  "ransac (descriptor matches + RANSAC/SVD) | icp | plane-icp | gicp (dense, from identity) | "
                  "hybrid (RANSAC refined by --dense; dense alone when RANSAC fails)")
+      ->capture_default_str();
+  cmd->add_option("--correspondence", a->correspondence,
+                 "descriptors (feature matching) | klt (Shi-Tomasi corners tracked by pyramidal KLT)")
       ->capture_default_str();
   cmd->add_option("--dense", a->dense, "The hybrid's refinement: icp | plane-icp | gicp")->capture_default_str();
   cmd->add_option("--dense-points", a->dense_points, "Point budget of the dense clouds")

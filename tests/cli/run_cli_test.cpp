@@ -115,6 +115,18 @@ TEST(RunCli, DenseEstimatorsAndDepthFiltersAreSelectable) {
     const std::string kf = slurp(out / "keyframes.txt");
     EXPECT_NE(kf.find(std::string(e) == "hybrid" ? "ransac+icp" : " icp\n"), std::string::npos) << e << "\n" << kf;
   }
+  // Shi-Tomasi + KLT correspondences, with RANSAC and with the hybrid.
+  for (const char* e : {"ransac", "hybrid"}) {
+    const fs::path out = scratch(std::string("run-klt-") + e);
+    const CliResult r = run_ifs("run " + q(data("7scenes-seq")) + " --last 19 --no-map --correspondence klt --estimator " +
+                                e + " --out " + q(out));
+    ASSERT_EQ(r.exit_code, 0) << e << ": " << r.err;
+    EXPECT_GE(read_tum((out / "trajectory.tum").string()).size(), 2u) << e;
+  }
+  const CliResult badc = run_ifs("run " + q(data("7scenes-seq")) + " --correspondence sift-flow --out " +
+                                 q(scratch("run-klt-bad")));
+  EXPECT_EQ(badc.exit_code, 2);
+  EXPECT_NE(badc.err.find("--correspondence 'sift-flow'"), std::string::npos) << badc.err;
   const CliResult bad = run_ifs("run " + q(data("7scenes-seq")) + " --estimator ndt --out " + q(scratch("run-est-bad")));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--estimator 'ndt'"), std::string::npos) << bad.err;

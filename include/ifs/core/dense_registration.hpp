@@ -16,15 +16,28 @@
 
 namespace ifs {
 
+/// What dense and image-based policies keep of a frame in FrameFeatures::dense.
+struct DenseData {
+  std::shared_ptr<const PreparedCloud> cloud;  ///< for ICP / point-to-plane / GICP; null when unused
+  Frame frame;  ///< the frame itself, for correspondence policies that track in the images (KLT)
+};
+
+/// The DenseData a FrameFeatures carries, or null.
+inline const DenseData* dense_data(const FrameFeatures& f) noexcept {
+  return static_cast<const DenseData*>(f.dense.get());
+}
+
 /// Extractor wrapper: `inner`'s features plus the frame's cloud for `Dense` (IcpPointToPoint,
-/// IcpPointToPlane, GeneralizedIcp), kept in FrameFeatures::dense as a PreparedCloud.
+/// IcpPointToPlane, GeneralizedIcp), kept in FrameFeatures::dense as DenseData.
 template <class Inner, class Dense>
 struct WithDenseCloud {
   Inner inner;
   Dense dense;
   FrameFeatures extract(const Frame& f) const {
     FrameFeatures out = inner.extract(f);
-    if (!f.depth.empty()) out.dense = std::make_shared<const PreparedCloud>(dense.make_cloud(f));
+    auto d = std::make_shared<DenseData>();
+    if (!f.depth.empty()) d->cloud = std::make_shared<const PreparedCloud>(dense.make_cloud(f));
+    out.dense = std::move(d);
     return out;
   }
 };
@@ -52,8 +65,10 @@ class DenseEstimator {
   RigidResult estimate(const Correspondences& c) const { return visual.estimate(c); }
 
   RigidResult estimate(const Correspondences& c, const FrameFeatures& origin, const FrameFeatures& candidate) const {
-    const auto* o = static_cast<const PreparedCloud*>(origin.dense.get());
-    const auto* k = static_cast<const PreparedCloud*>(candidate.dense.get());
+    const DenseData* od = dense_data(origin);
+    const DenseData* kd = dense_data(candidate);
+    const PreparedCloud* o = od ? od->cloud.get() : nullptr;
+    const PreparedCloud* k = kd ? kd->cloud.get() : nullptr;
     if (mode == DenseMode::kHybrid) {
       RigidResult v = visual.estimate(c);
       if (v.valid && o && k) {
