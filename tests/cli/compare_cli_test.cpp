@@ -77,7 +77,9 @@ TEST_F(CompareCli, ReportRendersInHeadlessChromium) {
   ASSERT_FALSE(browser.empty()) << "headless Chromium is needed (apt-get install chromium)";
   const fs::path report = *out_ / "out" / "report.html";
   ASSERT_TRUE(fs::exists(report));
-  const std::string flags = " --headless --no-sandbox --disable-gpu --disable-background-networking ";
+  // The flags, plus a profile of our own and no /dev/shm (small in containers).
+  const std::string flags = " --headless --no-sandbox --disable-gpu --disable-background-networking "
+                            "--disable-dev-shm-usage --user-data-dir='" + (*out_ / "chromium-profile").string() + "' ";
   const fs::path dom = *out_ / "dom.html", png = *out_ / "report.png";
   const std::string url = "file://" + fs::absolute(report).string();
   ASSERT_EQ(std::system(("timeout 120 " + browser + flags + "--dump-dom '" + url + "' > '" + dom.string() +
