@@ -122,8 +122,9 @@ void check_k(const PinholeIntrinsics& k, const std::string& path) {
   if (k.width < 0 || k.height < 0) throw InputError(path, "negative image size in the intrinsics");
 }
 
-/// A 3x3 K matrix as 9 numbers (row-major), e.g. 7-Scenes' camera-intrinsics.txt.
-PinholeIntrinsics read_k_matrix_file(const std::string& path) {
+/// Every number in a small text file (spaces, tabs or commas between them). Throws InputError
+/// naming the file and line for a field that is not a number, prefixed by `not_a_number`.
+std::vector<double> read_numbers(const std::string& path, const std::string& not_a_number) {
   const std::string text = read_text(path);
   std::istringstream in(text);
   std::string line;
@@ -133,10 +134,16 @@ PinholeIntrinsics read_k_matrix_file(const std::string& path) {
     ++lineno;
     for (const std::string& f : detail::split_fields(line)) {
       double x = 0.0;
-      if (!detail::parse_double(f, x)) throw InputError(path, "not a number: '" + f + "'", lineno);
+      if (!detail::parse_double(f, x)) throw InputError(path, not_a_number + ": '" + f + "'", lineno);
       v.push_back(x);
     }
   }
+  return v;
+}
+
+/// A 3x3 K matrix as 9 numbers (row-major), e.g. 7-Scenes' camera-intrinsics.txt.
+PinholeIntrinsics read_k_matrix_file(const std::string& path) {
+  const std::vector<double> v = read_numbers(path, "not a number");
   if (v.size() != 9)
     throw InputError(path, "expected a 3x3 intrinsics matrix (9 numbers), found " + std::to_string(v.size()));
   if (v[1] != 0.0 || v[3] != 0.0 || v[6] != 0.0 || v[7] != 0.0 || v[8] != 1.0)
@@ -256,19 +263,7 @@ std::optional<PinholeIntrinsics> folder_intrinsics_file(const fs::path& folder) 
 /// A 4x4 row-major T_world_camera (7-Scenes frame-N.pose.txt). The rotation part is
 /// re-orthonormalised (KinectFusion's matrices are a little off).
 Pose read_pose_matrix_file(const std::string& path) {
-  const std::string text = read_text(path);
-  std::istringstream in(text);
-  std::string line;
-  std::vector<double> v;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    for (const std::string& f : detail::split_fields(line)) {
-      double x = 0.0;
-      if (!detail::parse_double(f, x)) throw InputError(path, "not a finite number: '" + f + "'", lineno);
-      v.push_back(x);
-    }
-  }
+  const std::vector<double> v = read_numbers(path, "not a finite number");
   if (v.size() != 16)
     throw InputError(path, "expected a 4x4 pose matrix (16 numbers), found " + std::to_string(v.size()));
   Eigen::Matrix4d M;
