@@ -268,12 +268,7 @@ void run_with_selector(FrameSource& src, const RunArgs& a, RunRecord& rec, Voxel
   auto full_matrix_row = [&](const Frame& f) {
     const auto feats = p.store.add(f);
     for (const auto& prev : recent) {
-      const std::vector<Match> m = p.matcher.match(*prev, *feats);
-      Correspondences c;
-      for (const Match& x : m) {
-        c.origin.push_back(prev->points[std::size_t(x.query)]);
-        c.candidate.push_back(feats->points[std::size_t(x.train)]);
-      }
+      const Correspondences c = lift_matches(*prev, *feats, p.matcher.match(*prev, *feats));
       rec.matrix.push_back({int(prev->frame_index), int(feats->frame_index), p.estimator.estimate(c, *prev, *feats).inliers});
     }
     recent.push_back(feats);

@@ -46,12 +46,7 @@ PairError register_pair(const Frame& a, const Frame& b, const Trajectory& gt, Fe
   fs.max_features = 2000;
   const FeatureExtractor ex(fs);
   const FrameFeatures fa = ex.extract(a), fb = ex.extract(b);
-  const std::vector<Match> m = BruteForceMatcher{}.match(fa, fb);
-  Correspondences c;
-  for (const Match& x : m) {
-    c.origin.push_back(fa.points[std::size_t(x.query)]);
-    c.candidate.push_back(fb.points[std::size_t(x.train)]);
-  }
+  const Correspondences c = lift_matches(fa, fb, BruteForceMatcher{}.match(fa, fb));
   const RigidResult r = RansacSvdEstimator{}.estimate(c);
   const Pose truth = gt[ia].T_world_camera.inverse() * gt[ib].T_world_camera;  // T_a_b
   const Pose d = truth.inverse() * r.T_origin_candidate;

@@ -251,13 +251,7 @@ class Pipeline {
     const auto t0 = Clock::now();
     const std::vector<Match> matches = matcher.match(*origin_->features, *cand.features);
     const auto t1 = Clock::now();
-    Correspondences c;
-    c.origin.reserve(matches.size());
-    c.candidate.reserve(matches.size());
-    for (const Match& m : matches) {
-      c.origin.push_back(origin_->features->points[std::size_t(m.query)]);
-      c.candidate.push_back(cand.features->points[std::size_t(m.train)]);
-    }
+    const Correspondences c = lift_matches(*origin_->features, *cand.features, matches);
     if constexpr (has_frame_estimate<Estimator>::value)
       cand.last_result = estimator.estimate(c, *origin_->features, *cand.features);
     else

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/SVD>
 
+#include <ifs/core/features.hpp>
 #include <ifs/core/pose.hpp>
 
 namespace ifs {
@@ -21,6 +22,19 @@ struct Correspondences {
   std::vector<Eigen::Vector3d> candidate;
   std::size_t size() const noexcept { return origin.size(); }
 };
+
+/// The 3D correspondences of descriptor matches: origin.points[m.query] with candidate.points[m.train].
+inline Correspondences lift_matches(const FrameFeatures& origin, const FrameFeatures& candidate,
+                                    const std::vector<Match>& matches) {
+  Correspondences c;
+  c.origin.reserve(matches.size());
+  c.candidate.reserve(matches.size());
+  for (const Match& m : matches) {
+    c.origin.push_back(origin.points[std::size_t(m.query)]);
+    c.candidate.push_back(candidate.points[std::size_t(m.train)]);
+  }
+  return c;
+}
 
 /// The rigid transform T_origin_candidate minimising sum ||origin_i - T * candidate_i||^2 over
 /// the selected indices (all when `indices` is null), by SVD of the cross-covariance
