@@ -4,8 +4,6 @@
 // process of its own; accuracy, robustness, time, CPU load and memory in tables and a report.
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +29,7 @@
 
 #include "commands.hpp"
 #include "source_options.hpp"
+#include "subprocess.hpp"
 #include "svg_plot.hpp"
 
 namespace ifs::cli {
@@ -160,34 +159,18 @@ std::string safe_name(std::string s) {
 
 // Runs `ifs run ...` in a child process; fills wall/cpu/rss and ok/error.
 void run_child(RunRow& row, const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  std::string self = "/proc/self/exe";
-  argv.push_back(self.data());
-  std::vector<std::string> store = args;
-  for (auto& s : store) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const std::string out = (row.dir / "run.out").string(), err = (row.dir / "run.err").string();
+  const std::string err = (row.dir / "run.err").string();
   const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("ifs compare: fork failed");
-  if (pid == 0) {
-    const int fo = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int fe = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fo >= 0) ::dup2(fo, STDOUT_FILENO);
-    if (fe >= 0) ::dup2(fe, STDERR_FILENO);
-    ::execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  rusage ru{};
-  ::wait4(pid, &status, 0, &ru);
+  const ChildResult c = run_self(args, (row.dir / "run.out").string(), err);
   row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const rusage& ru = c.usage;
   row.cpu_s = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   row.peak_rss_mb = double(ru.ru_maxrss) / 1024.0;
-  row.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  row.ok = c.succeeded();
   if (!row.ok) {
     row.error = last_line(slurp(err));
-    if (row.error.empty()) row.error = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status)) : "failed";
+    if (row.error.empty())
+      row.error = WIFSIGNALED(c.status) ? "killed by signal " + std::to_string(WTERMSIG(c.status)) : "failed";
   }
 }
 

@@ -2,10 +2,8 @@
 // Copyright (c) 2026 The ifs authors
 // `ifs demo`: the canine hallway trials (or the user's recordings), IFS and the baselines on
 // each, and the report.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
+#include <stdexcept>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -16,6 +14,7 @@
 #include <ifs/core/error.hpp>
 
 #include "commands.hpp"
+#include "subprocess.hpp"
 
 namespace ifs::cli {
 
@@ -31,23 +30,9 @@ struct DemoArgs {
   std::vector<std::string> selectors = {"ifs", "consecutive", "sharpness"};
 };
 
-// Runs this ifs with `args`; stdout and stderr go through.
-void run_self(const std::vector<std::string>& args) {
-  std::vector<std::string> store = args;
-  std::vector<char*> argv;
-  std::string self = "/proc/self/exe";
-  argv.push_back(self.data());
-  for (auto& s : store) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("ifs demo: fork failed");
-  if (pid == 0) {
-    ::execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+// Runs this ifs with `args` (stdout and stderr go through); a failure stops the demo.
+void run_step(const std::vector<std::string>& args) {
+  if (!run_self(args).succeeded()) {
     std::string cmd = "ifs";
     for (const auto& a : args) cmd += " " + a;
     throw std::runtime_error("ifs demo: '" + cmd + "' failed");
@@ -69,7 +54,7 @@ void run_demo(const DemoArgs& a) {
       if (!fs::exists(data / "rgb.txt")) {
         std::printf("generating the %s hallway trial (%s m) in %s\n", t.c_str(), len, data.string().c_str());
         std::fflush(stdout);
-        run_self({"synth", "hallway", "--trial", t, "--length", len, "--out", data.string()});
+        run_step({"synth", "hallway", "--trial", t, "--length", len, "--out", data.string()});
       }
       inputs.push_back(data.string());
     }
@@ -81,7 +66,7 @@ void run_demo(const DemoArgs& a) {
   std::vector<std::string> args = {"compare"};
   for (const auto& i : inputs) args.push_back(i);
   args.insert(args.end(), {"--selectors", sel, "--out", (dir / "report").string()});
-  run_self(args);
+  run_step(args);
   std::printf("report: %s\ntables: %s\n", fs::absolute(dir / "report" / "report.html").string().c_str(),
               fs::absolute(dir / "report" / "results.md").string().c_str());
 }

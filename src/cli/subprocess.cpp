@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+#include "subprocess.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <stdexcept>
+
+namespace ifs::cli {
+
+bool ChildResult::succeeded() const { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+
+ChildResult run_self(const std::vector<std::string>& args, const std::string& stdout_path,
+                     const std::string& stderr_path) {
+  std::vector<std::string> store = args;
+  std::string self = "/proc/self/exe";
+  std::vector<char*> argv;
+  argv.push_back(self.data());
+  for (auto& s : store) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("ifs: fork failed");
+  if (pid == 0) {
+    for (const auto& [path, fd] : {std::pair{&stdout_path, STDOUT_FILENO}, std::pair{&stderr_path, STDERR_FILENO}}) {
+      if (path->empty()) continue;
+      const int f = ::open(path->c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (f >= 0) ::dup2(f, fd);
+    }
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  ChildResult r;
+  ::wait4(pid, &r.status, 0, &r.usage);
+  return r;
+}
+
+}  // namespace ifs::cli

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Running this ifs binary again as a child process (compare and demo give every run a clean
+// process of its own).
+#pragma once
+
+#include <sys/resource.h>
+
+#include <string>
+#include <vector>
+
+namespace ifs::cli {
+
+struct ChildResult {
+  int status = 0;  ///< as waitpid reports it
+  rusage usage{};  ///< the child's own resource use (CPU time, peak RSS)
+  bool succeeded() const;
+};
+
+/// Runs `/proc/self/exe ARGS...` and waits for it. stdout / stderr go to the given files, or
+/// stay the parent's when a path is empty. Throws std::runtime_error when fork fails.
+ChildResult run_self(const std::vector<std::string>& args, const std::string& stdout_path = "",
+                     const std::string& stderr_path = "");
+
+}  // namespace ifs::cli
