@@ -3,14 +3,39 @@
 // Dense geometric registration of two depth frames: ICP point-to-point (Besl and McKay 1992,
 // closed-form SVD step), point-to-plane (Chen and Medioni 1992, linearised 6x6 Gauss-Newton
 // step) and Generalized ICP (Segal et al. 2009, Gauss-Newton on the plane-to-plane Mahalanobis
-// cost). Nearest neighbours through KdTree3 (point_cloud.hpp), outliers rejected beyond a
-// maximum correspondence distance, optional Kinect depth-noise weights (Nguyen et al. 2012).
+// cost). Outliers rejected beyond a maximum correspondence distance, optional Kinect
+// depth-noise weights (Nguyen et al. 2012).
+//
+// Nearest neighbours: a policy. Each estimator is a class template over a NeighbourIndex,
+// default the core's own KdTree3 (point_cloud.hpp, Eigen only), and the familiar names are
+// that default: IcpPointToPoint = BasicIcpPointToPoint<>, IcpPointToPlane =
+// BasicIcpPointToPlane<>, GeneralizedIcp = BasicGeneralizedIcp<>, PreparedCloud =
+// BasicPreparedCloud<>. Packaged indexes with the same results, each behind its own target:
+// FlannKdTree3 (ifs::flann, <ifs/flann/flann_kdtree.hpp>) and NanoflannKdTree3 (ifs::nanoflann,
+// <ifs/nanoflann/nanoflann_kdtree.hpp>), e.g. BasicGeneralizedIcp<NanoflannKdTree3>.
+// BENCHMARK.md ("Nearest neighbours for ICP") compares the three on 7-Scenes; which one `ifs
+// run` uses is said there.
+//
+// A NeighbourIndex `I` (under C++20 the concept NeighbourIndexLike, concepts.hpp) provides
+//   I idx;                          default-constructible; need not be copyable or movable
+//   idx.build(points);              indexes a const std::vector<Eigen::Vector3d>&, which the
+//                                   caller keeps alive and unchanged while idx is used
+//   idx.size()                      the number of indexed points (std::size_t)
+//   idx.nearest(q, max_d2, d2)      int: the nearest point with squared distance <= max_d2
+//                                   (its squared distance in double& d2), -1 when none
+//   idx.knn(q, k)                   std::vector<int>: the k nearest points, nearest first
+// for an Eigen::Vector3d q. Results are exact (no approximate search) and ties between
+// equidistant points go to the lower index, so every conforming index gives the same pairs,
+// hence the same registration; queries are const and may run on several threads.
+// The index answers the per-iteration nearest-neighbour queries of ICP and the k-nearest-
+// neighbour queries of GICP's covariances (estimate_covariances<Index>).
 //
 // How a pipeline uses these. They are not RigidEstimator policies (ransac.hpp): they take two
 // frames (or two clouds) and an initial guess, not descriptor correspondences. A registration
 // stage built on them
-//   * builds the origin's cloud once per origin: `PreparedCloud origin{est.make_cloud(frame)}`
-//     (cloud, normals or covariances as the estimator needs, and the KD-tree), and reuses it
+//   * builds the origin's cloud once per origin: `auto origin = est.make_prepared(frame)` (a
+//     BasicPreparedCloud<Index>: cloud, normals or covariances as the estimator needs, and
+//     the estimator's NeighbourIndex over it), and reuses it
 //     for every candidate of the origin's window through register_prepared;
 //   * gives each candidate an initial T_origin_candidate: identity or the last registered
 //     neighbour's relative pose for small motions (ICP's basin is a few cm and ~10 deg), or a
@@ -100,21 +125,28 @@ struct GeneralizedIcpSettings : IcpSettings {
   double covariance_epsilon = 1e-3; ///< eigenvalue along the normal (the others are 1)
 };
 
-/// An origin cloud with its KD-tree, built once and reused for many candidates. Copies share
-/// the cloud.
-class PreparedCloud {
+/// An origin cloud with its NeighbourIndex, built once and reused for many candidates. Copies
+/// share the cloud and the index.
+template <class Index = KdTree3>
+class BasicPreparedCloud {
  public:
-  PreparedCloud() : cloud_(std::make_shared<const PointCloud>()) {}
-  explicit PreparedCloud(PointCloud c) : cloud_(std::make_shared<const PointCloud>(std::move(c))) {
-    tree_.build(cloud_->points);
+  using NeighbourIndex = Index;
+
+  BasicPreparedCloud() : BasicPreparedCloud(PointCloud{}) {}
+  explicit BasicPreparedCloud(PointCloud c) : cloud_(std::make_shared<const PointCloud>(std::move(c))) {
+    auto tree = std::make_shared<Index>();
+    tree->build(cloud_->points);  // cloud_ is shared and immutable: the points stay put
+    tree_ = std::move(tree);
   }
   const PointCloud& cloud() const noexcept { return *cloud_; }
-  const KdTree3& tree() const noexcept { return tree_; }
+  const Index& tree() const noexcept { return *tree_; }
 
  private:
   std::shared_ptr<const PointCloud> cloud_;
-  KdTree3 tree_;
+  std::shared_ptr<const Index> tree_;  // declared after cloud_: destroyed first
 };
+
+using PreparedCloud = BasicPreparedCloud<>;
 
 namespace detail {
 
@@ -130,8 +162,9 @@ struct IcpPair {
   double w;
 };
 
-inline std::vector<IcpPair> icp_pairs(const PointCloud& origin, const KdTree3& tree, const PointCloud& cand,
-                                      const Pose& T, const IcpSettings& s, double max_distance_m) {
+template <class Index>
+std::vector<IcpPair> icp_pairs(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& T,
+                               const IcpSettings& s, double max_distance_m) {
   std::vector<IcpPair> pairs;
   pairs.reserve(cand.size());
   const double max2 = max_distance_m * max_distance_m;
@@ -209,8 +242,8 @@ inline double constraint_eigenvalue(const PointCloud& origin, const PointCloud& 
 
 /// The shared ICP loop. `step(pairs, T)` returns the next estimate, or nullopt for degenerate
 /// geometry.
-template <class Step>
-RigidResult run_icp(const PointCloud& origin, const KdTree3& tree, const PointCloud& cand, const Pose& initial,
+template <class Index, class Step>
+RigidResult run_icp(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& initial,
                     const IcpSettings& s, Step&& step) {
   RigidResult r;
   r.T_origin_candidate = initial;
@@ -219,7 +252,7 @@ RigidResult run_icp(const PointCloud& origin, const KdTree3& tree, const PointCl
     r.failure = "empty cloud";
     return r;
   }
-  if (tree.size() != origin.size()) {
+  if (std::size_t(tree.size()) != origin.size()) {
     r.failure = "origin KD-tree does not match the origin cloud";
     return r;
   }
@@ -295,25 +328,33 @@ RigidResult run_icp(const PointCloud& origin, const KdTree3& tree, const PointCl
 
 /// ICP point-to-point: each iteration the weighted closed-form SVD fit (fit_rigid) of the
 /// candidate's points to their nearest origin points. Needs points only.
-class IcpPointToPoint {
+template <class Index = KdTree3>
+class BasicIcpPointToPoint {
  public:
   IcpPointToPointSettings settings;
 
-  IcpPointToPoint() = default;
-  explicit IcpPointToPoint(IcpPointToPointSettings s) : settings(std::move(s)) {}
+  using NeighbourIndex = Index;
+  using Prepared = BasicPreparedCloud<Index>;
+
+  BasicIcpPointToPoint() = default;
+  explicit BasicIcpPointToPoint(IcpPointToPointSettings s) : settings(std::move(s)) {}
 
   static constexpr const char* name() noexcept { return "icp"; }
 
   /// The frame's cloud with what this estimator needs (points).
   PointCloud make_cloud(const Frame& f) const { return cloud_from_depth(f, settings.cloud); }
 
-  RigidResult register_prepared(const PreparedCloud& origin, const PointCloud& candidate,
+  /// The frame's cloud with its index, for register_prepared.
+  Prepared make_prepared(const Frame& f) const { return Prepared(make_cloud(f)); }
+
+  RigidResult register_prepared(const Prepared& origin, const PointCloud& candidate,
                                 const Pose& initial_T_origin_candidate = Pose::Identity()) const {
     return run(origin.cloud(), origin.tree(), candidate, initial_T_origin_candidate);
   }
   RigidResult register_clouds(const PointCloud& origin, const PointCloud& candidate,
                               const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    const KdTree3 tree(origin.points);
+    Index tree;
+    tree.build(origin.points);
     return run(origin, tree, candidate, initial_T_origin_candidate);
   }
   RigidResult register_frames(const Frame& origin, const Frame& candidate,
@@ -322,7 +363,7 @@ class IcpPointToPoint {
   }
 
  private:
-  RigidResult run(const PointCloud& origin, const KdTree3& tree, const PointCloud& cand, const Pose& init) const {
+  RigidResult run(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
     Correspondences c;
     std::vector<double> w;
     auto step = [&](const std::vector<detail::IcpPair>& pairs, const Pose&) -> std::optional<Pose> {
@@ -342,12 +383,16 @@ class IcpPointToPoint {
 
 /// ICP point-to-plane: minimises sum w (n_origin . (T p_candidate - q_origin))^2 by a
 /// linearised (small-angle) 6x6 Gauss-Newton step per iteration. Needs normals on the origin.
-class IcpPointToPlane {
+template <class Index = KdTree3>
+class BasicIcpPointToPlane {
  public:
   IcpPointToPlaneSettings settings;
 
-  IcpPointToPlane() = default;
-  explicit IcpPointToPlane(IcpPointToPlaneSettings s) : settings(std::move(s)) {}
+  using NeighbourIndex = Index;
+  using Prepared = BasicPreparedCloud<Index>;
+
+  BasicIcpPointToPlane() = default;
+  explicit BasicIcpPointToPlane(IcpPointToPlaneSettings s) : settings(std::move(s)) {}
 
   static constexpr const char* name() noexcept { return "plane-icp"; }
 
@@ -358,13 +403,17 @@ class IcpPointToPlane {
     return cloud_from_depth(f, cs);
   }
 
-  RigidResult register_prepared(const PreparedCloud& origin, const PointCloud& candidate,
+  /// The frame's cloud with its index, for register_prepared.
+  Prepared make_prepared(const Frame& f) const { return Prepared(make_cloud(f)); }
+
+  RigidResult register_prepared(const Prepared& origin, const PointCloud& candidate,
                                 const Pose& initial_T_origin_candidate = Pose::Identity()) const {
     return run(origin.cloud(), origin.tree(), candidate, initial_T_origin_candidate);
   }
   RigidResult register_clouds(const PointCloud& origin, const PointCloud& candidate,
                               const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    const KdTree3 tree(origin.points);
+    Index tree;
+    tree.build(origin.points);
     return run(origin, tree, candidate, initial_T_origin_candidate);
   }
   RigidResult register_frames(const Frame& origin, const Frame& candidate,
@@ -373,7 +422,7 @@ class IcpPointToPlane {
   }
 
  private:
-  RigidResult run(const PointCloud& origin, const KdTree3& tree, const PointCloud& cand, const Pose& init) const {
+  RigidResult run(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
     if (!origin.empty() && !origin.has_normals()) {
       RigidResult r;
       r.T_origin_candidate = init;
@@ -405,12 +454,16 @@ class IcpPointToPlane {
 /// Generalized ICP (plane-to-plane): minimises sum w d^T (C_o + R C_c R^T)^-1 d with
 /// d = q_origin - T p_candidate by Gauss-Newton (the combined covariance fixed per
 /// iteration). Needs covariances on both clouds (estimate_covariances; make_cloud adds them).
-class GeneralizedIcp {
+template <class Index = KdTree3>
+class BasicGeneralizedIcp {
  public:
   GeneralizedIcpSettings settings;
 
-  GeneralizedIcp() = default;
-  explicit GeneralizedIcp(GeneralizedIcpSettings s) : settings(std::move(s)) {}
+  using NeighbourIndex = Index;
+  using Prepared = BasicPreparedCloud<Index>;
+
+  BasicGeneralizedIcp() = default;
+  explicit BasicGeneralizedIcp(GeneralizedIcpSettings s) : settings(std::move(s)) {}
 
   static constexpr const char* name() noexcept { return "gicp"; }
 
@@ -422,10 +475,14 @@ class GeneralizedIcp {
   }
   /// Adds the plane-to-plane covariances to a cloud that lacks them.
   void prepare(PointCloud& c) const {
-    if (!c.has_covariances()) estimate_covariances(c, settings.covariance_neighbours, settings.covariance_epsilon);
+    if (!c.has_covariances())
+      estimate_covariances<Index>(c, settings.covariance_neighbours, settings.covariance_epsilon);
   }
 
-  RigidResult register_prepared(const PreparedCloud& origin, const PointCloud& candidate,
+  /// The frame's cloud with its index, for register_prepared.
+  Prepared make_prepared(const Frame& f) const { return Prepared(make_cloud(f)); }
+
+  RigidResult register_prepared(const Prepared& origin, const PointCloud& candidate,
                                 const Pose& initial_T_origin_candidate = Pose::Identity()) const {
     return with_covariances(origin.cloud(), origin.tree(), candidate, initial_T_origin_candidate);
   }
@@ -435,10 +492,12 @@ class GeneralizedIcp {
     if (!origin.empty() && !origin.has_covariances()) {
       PointCloud o = origin;
       prepare(o);
-      const KdTree3 tree(o.points);
+      Index tree;
+      tree.build(o.points);
       return with_covariances(o, tree, candidate, initial_T_origin_candidate);
     }
-    const KdTree3 tree(origin.points);
+    Index tree;
+    tree.build(origin.points);
     return with_covariances(origin, tree, candidate, initial_T_origin_candidate);
   }
   RigidResult register_frames(const Frame& origin, const Frame& candidate,
@@ -447,7 +506,7 @@ class GeneralizedIcp {
   }
 
  private:
-  RigidResult with_covariances(const PointCloud& origin, const KdTree3& tree, const PointCloud& cand,
+  RigidResult with_covariances(const PointCloud& origin, const Index& tree, const PointCloud& cand,
                                const Pose& init) const {
     if (!cand.empty() && !cand.has_covariances()) {
       PointCloud c = cand;
@@ -457,7 +516,7 @@ class GeneralizedIcp {
     return run(origin, tree, cand, init);
   }
 
-  RigidResult run(const PointCloud& origin, const KdTree3& tree, const PointCloud& cand, const Pose& init) const {
+  RigidResult run(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
     if (!origin.empty() && !origin.has_covariances()) {
       RigidResult r;
       r.T_origin_candidate = init;
@@ -488,5 +547,10 @@ class GeneralizedIcp {
     return detail::run_icp(origin, tree, cand, init, settings, step);
   }
 };
+
+/// The estimators with the core's own KD-tree.
+using IcpPointToPoint = BasicIcpPointToPoint<>;
+using IcpPointToPlane = BasicIcpPointToPlane<>;
+using GeneralizedIcp = BasicGeneralizedIcp<>;
 
 }  // namespace ifs

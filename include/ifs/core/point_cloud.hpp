@@ -114,9 +114,71 @@ inline bool organised_normal(const Frame& f, int u, int v, const CloudSettings& 
 
 }  // namespace detail
 
+namespace detail {
+
+/// A little above `bound` (at least its successor; +-infinity unchanged): the strict "below the
+/// worst distance" test of FLANN and nanoflann then lets a point exactly at the bound through to
+/// offer(), which decides exactly. Cheaper than std::nextafter on every leaf.
+inline double admit_bound(double bound) noexcept {
+  if (!std::isfinite(bound)) return bound;
+  return bound + (std::abs(bound) * std::numeric_limits<double>::epsilon() + std::numeric_limits<double>::denorm_min());
+}
+
+/// What every NeighbourIndex's nearest() returns: the nearest point with squared distance <=
+/// the bound, ties between equidistant points to the lower index. Adaptors of other libraries
+/// feed their candidates through offer() so that all indexes agree exactly.
+struct NearestResult {
+  int index = -1;
+  double dist2;
+  explicit NearestResult(double max_dist2) noexcept : dist2(max_dist2) {}
+  /// Squared distances above this cannot change the result.
+  double bound() const noexcept { return dist2; }
+  void offer(double d2, int j) noexcept {
+    if (d2 < dist2 || (d2 == dist2 && (index < 0 || j < index))) {
+      dist2 = d2;
+      index = j;
+    }
+  }
+};
+
+/// What every NeighbourIndex's knn() returns: the k nearest points, nearest first, ties to the
+/// lower index.
+class KnnResult {
+ public:
+  explicit KnnResult(std::size_t k) : k_(k) { heap_.reserve(k + 1); }
+  /// Squared distances above this cannot change the result (infinite while fewer than k, below
+  /// every distance for k = 0).
+  double bound() const noexcept {
+    if (heap_.size() < k_) return std::numeric_limits<double>::infinity();
+    return heap_.empty() ? -std::numeric_limits<double>::infinity() : heap_.back().first;
+  }
+  void offer(double d2, int j) {
+    const std::pair<double, int> e{d2, j};
+    if (k_ == 0 || (heap_.size() == k_ && !(e < heap_.back()))) return;
+    heap_.insert(std::upper_bound(heap_.begin(), heap_.end(), e), e);
+    if (heap_.size() > k_) heap_.pop_back();
+  }
+  std::vector<int> indices() const {
+    std::vector<int> out(heap_.size());
+    for (std::size_t i = 0; i < heap_.size(); ++i) out[i] = heap_[i].second;
+    return out;
+  }
+
+ private:
+  std::size_t k_;
+  std::vector<std::pair<double, int>> heap_;  // sorted ascending, at most k
+};
+
+}  // namespace detail
+
 /// A KD-tree over 3D points (median split on the widest axis, small leaves): nearest neighbour
 /// within a radius and k nearest neighbours. Holds a pointer to the points: keep them alive and
 /// unchanged while the tree is used. Deterministic; queries are const and thread-safe.
+///
+/// The core's NeighbourIndex (icp.hpp documents that policy; concepts.hpp has it as
+/// NeighbourIndexLike) and the default of the ICP estimators. Packaged alternatives with the
+/// same results: FlannKdTree3 (ifs::flann, <ifs/flann/flann_kdtree.hpp>) and NanoflannKdTree3
+/// (ifs::nanoflann, <ifs/nanoflann/nanoflann_kdtree.hpp>); BENCHMARK.md compares the three.
 class KdTree3 {
  public:
   KdTree3() = default;
@@ -136,22 +198,19 @@ class KdTree3 {
   bool empty() const noexcept { return idx_.empty(); }
 
   /// Index of the nearest point with squared distance <= max_dist2 (its squared distance in
-  /// `dist2`), or -1 when there is none.
+  /// `dist2`), or -1 when there is none (`dist2` is then max_dist2).
   int nearest(const Eigen::Vector3d& q, double max_dist2, double& dist2) const {
-    int best = -1;
-    double best_d2 = max_dist2;
-    if (!nodes_.empty()) nearest_node(0, q, best, best_d2);
-    dist2 = best_d2;
-    return best;
+    detail::NearestResult r(max_dist2);
+    if (!nodes_.empty()) search(0, q, r);
+    dist2 = r.dist2;
+    return r.index;
   }
 
   /// Indices of the k nearest points (fewer if the tree holds fewer), nearest first.
   std::vector<int> knn(const Eigen::Vector3d& q, int k) const {
-    std::vector<std::pair<double, int>> heap;  // sorted ascending, at most k
-    if (k > 0 && !nodes_.empty()) knn_node(0, q, std::size_t(k), heap);
-    std::vector<int> out(heap.size());
-    for (std::size_t i = 0; i < heap.size(); ++i) out[i] = heap[i].second;
-    return out;
+    detail::KnnResult r(std::size_t(std::max(0, k)));
+    if (k > 0 && !nodes_.empty()) search(0, q, r);
+    return r.indices();
   }
 
  private:
@@ -191,41 +250,21 @@ class KdTree3 {
     return id;
   }
 
-  void nearest_node(int id, const Eigen::Vector3d& q, int& best, double& best_d2) const {
+  /// Depth-first search, the near side first; `r` is a NearestResult or a KnnResult.
+  template <class Result>
+  void search(int id, const Eigen::Vector3d& q, Result& r) const {
     const Node& n = nodes_[std::size_t(id)];
     if (n.axis < 0) {
       for (int i = n.begin; i < n.end; ++i) {
         const int j = idx_[std::size_t(i)];
-        const double d2 = ((*pts_)[std::size_t(j)] - q).squaredNorm();
-        if (d2 < best_d2 || (d2 == best_d2 && (best < 0 || j < best))) {
-          best_d2 = d2;
-          best = j;
-        }
+        r.offer(((*pts_)[std::size_t(j)] - q).squaredNorm(), j);
       }
       return;
     }
     const double diff = q(n.axis) - n.split;
     const int near = diff < 0.0 ? n.left : n.right, far = diff < 0.0 ? n.right : n.left;
-    nearest_node(near, q, best, best_d2);
-    if (diff * diff <= best_d2) nearest_node(far, q, best, best_d2);
-  }
-
-  void knn_node(int id, const Eigen::Vector3d& q, std::size_t k, std::vector<std::pair<double, int>>& heap) const {
-    const Node& n = nodes_[std::size_t(id)];
-    if (n.axis < 0) {
-      for (int i = n.begin; i < n.end; ++i) {
-        const int j = idx_[std::size_t(i)];
-        const std::pair<double, int> e{((*pts_)[std::size_t(j)] - q).squaredNorm(), j};
-        if (heap.size() == k && !(e < heap.back())) continue;
-        heap.insert(std::upper_bound(heap.begin(), heap.end(), e), e);
-        if (heap.size() > k) heap.pop_back();
-      }
-      return;
-    }
-    const double diff = q(n.axis) - n.split;
-    const int near = diff < 0.0 ? n.left : n.right, far = diff < 0.0 ? n.right : n.left;
-    knn_node(near, q, k, heap);
-    if (heap.size() < k || diff * diff <= heap.back().first) knn_node(far, q, k, heap);
+    search(near, q, r);
+    if (diff * diff <= r.bound()) search(far, q, r);
   }
 
   const std::vector<Eigen::Vector3d>* pts_ = nullptr;
@@ -310,11 +349,14 @@ inline PointCloud cloud_from_depth(const Frame& f, const CloudSettings& s = {}) 
 
 /// Normals from the k nearest neighbours (PCA), facing `viewpoint` (the camera centre by
 /// default); for clouds that do not come from a depth image. A point with fewer than three
-/// neighbours or no plane gets the normal facing the viewpoint.
-inline void estimate_normals_knn(PointCloud& cloud, int k = 20, const Eigen::Vector3d& viewpoint = Eigen::Vector3d::Zero()) {
+/// neighbours or no plane gets the normal facing the viewpoint. `Index`: the NeighbourIndex
+/// that finds the neighbours (icp.hpp).
+template <class Index = KdTree3>
+void estimate_normals_knn(PointCloud& cloud, int k = 20, const Eigen::Vector3d& viewpoint = Eigen::Vector3d::Zero()) {
   cloud.normals.assign(cloud.size(), Eigen::Vector3d::Zero());
   if (cloud.empty()) return;
-  const KdTree3 tree(cloud.points);
+  Index tree;
+  tree.build(cloud.points);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::vector<int> nb = tree.knn(cloud.points[i], std::max(3, k));
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -339,10 +381,13 @@ inline void estimate_normals_knn(PointCloud& cloud, int k = 20, const Eigen::Vec
 /// point's k nearest neighbours, its eigenvalues replaced by (eps, 1, 1), the eps along the
 /// smallest-variance direction (the surface normal). A point with fewer than three neighbours,
 /// or whose neighbours lie on a line, gets the isotropic identity (point-to-point behaviour).
-inline void estimate_covariances(PointCloud& cloud, int k = 20, double eps = 1e-3) {
+/// `Index`: the NeighbourIndex that finds the neighbours (icp.hpp).
+template <class Index = KdTree3>
+void estimate_covariances(PointCloud& cloud, int k = 20, double eps = 1e-3) {
   cloud.covariances.assign(cloud.size(), Eigen::Matrix3d::Identity());
   if (cloud.empty()) return;
-  const KdTree3 tree(cloud.points);
+  Index tree;
+  tree.build(cloud.points);
   const Eigen::Vector3d ev(eps, 1.0, 1.0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::vector<int> nb = tree.knn(cloud.points[i], std::max(3, k));
