@@ -17,7 +17,8 @@ option(IFS_BUILD_BENCHMARKS "Build the benchmarks" OFF)
 option(IFS_INSTALL "Generate the install target" ${IFS_MASTER_PROJECT})
 option(IFS_WITH_OPENCV "Build ifs::opencv (image I/O, folder sources, features)" ON)
 option(IFS_WITH_OPENNI2 "Build ifs::openni2 when OpenNI2 is found" ON)
-option(IFS_WITH_FLANN "Build ifs::flann (FLANN descriptor matcher)" ON)
+option(IFS_WITH_FLANN "Build ifs::flann (FLANN descriptor matcher, FLANN 3D KD-tree)" ON)
+option(IFS_WITH_NANOFLANN "Build ifs::nanoflann (nanoflann 3D KD-tree) when nanoflann is found" ON)
 set(IFS_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real RGB-D data sets the tests read (overridden at run time by IFS_DATA_DIR)")
 
@@ -54,6 +55,22 @@ if(IFS_WITH_FLANN)
   find_package(flann REQUIRED)
   add_subdirectory(src/flann)
   list(APPEND IFS_EXPORTED_TARGETS ifs_flann)
+endif()
+
+# ---- ifs::nanoflann: header only, a nanoflann 3D KD-tree for the ICP estimators (optional) --
+set(IFS_HAVE_NANOFLANN OFF)
+if(IFS_WITH_NANOFLANN)
+  find_package(nanoflann QUIET)
+  if(nanoflann_FOUND)
+    set(IFS_HAVE_NANOFLANN ON)
+    add_library(ifs_nanoflann INTERFACE)
+    add_library(ifs::nanoflann ALIAS ifs_nanoflann)
+    set_target_properties(ifs_nanoflann PROPERTIES EXPORT_NAME nanoflann)
+    target_link_libraries(ifs_nanoflann INTERFACE ifs_core nanoflann::nanoflann)
+    list(APPEND IFS_EXPORTED_TARGETS ifs_nanoflann)
+  else()
+    message(STATUS "ifs: nanoflann not found, ifs::nanoflann is not built")
+  endif()
 endif()
 
 # ---- ifs::openni2 (optional) ------------------------------------------------------------

@@ -41,6 +41,11 @@ if(TARGET ifs_opencv)
   ifs_add_test_binary(ifs_opencv_tests opencv ifs::opencv ${OpenCV_LIBS})
   if(TARGET ifs_opencv_tests AND TARGET ifs_flann)
     target_link_libraries(ifs_opencv_tests PRIVATE ifs::flann)  # FLANN vs brute force on real features
+    target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_FLANN=1)
+  endif()
+  if(TARGET ifs_opencv_tests AND TARGET ifs_nanoflann)
+    target_link_libraries(ifs_opencv_tests PRIVATE ifs::nanoflann)  # KD-tree conformance on real clouds
+    target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_NANOFLANN=1)
   endif()
 endif()
 if(TARGET ifs_openni2)

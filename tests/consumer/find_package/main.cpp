@@ -8,6 +8,10 @@
 #ifdef CONSUMER_HAS_OPENCV
 #include <ifs/opencv/folder_sources.hpp>
 #endif
+#ifdef CONSUMER_HAS_NANOFLANN
+#include <ifs/core/icp.hpp>
+#include <ifs/nanoflann/nanoflann_kdtree.hpp>
+#endif
 
 int main() {
   ifs::Trajectory traj;
@@ -24,6 +28,14 @@ int main() {
     return 1;
   } catch (const ifs::InputError&) {
   }
+#endif
+#ifdef CONSUMER_HAS_NANOFLANN
+  // The nanoflann index as the ICP estimators' neighbour search.
+  ifs::PointCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.points.emplace_back(0.01 * i, 0.02 * (i % 7), 1.0 + 0.01 * (i % 5));
+  const ifs::BasicIcpPointToPoint<ifs::NanoflannKdTree3>::Prepared prepared(cloud);
+  double d2 = 0.0;
+  if (prepared.tree().nearest(cloud.points[17], 1e-6, d2) != 17) return 1;
 #endif
   return 0;
 }
