@@ -14,6 +14,11 @@ endfunction()
 # The benchmark programs, one line each.
 if(TARGET ifs_flann)
   ifs_add_benchmark(features ifs::opencv ifs::flann ${OpenCV_LIBS})
+  ifs_add_benchmark(kdtree ifs::opencv ifs::flann ${OpenCV_LIBS})
+  if(TARGET ifs_nanoflann)
+    target_link_libraries(ifs_bench_kdtree PRIVATE ifs::nanoflann)
+    target_compile_definitions(ifs_bench_kdtree PRIVATE IFS_BENCH_HAVE_NANOFLANN=1)
+  endif()
 endif()
 
 # The whole pipeline end to end on 7-Scenes (a plain program: prints a table, writes JSON).

@@ -13,8 +13,13 @@
 // BasicPreparedCloud<>. Packaged indexes with the same results, each behind its own target:
 // FlannKdTree3 (ifs::flann, <ifs/flann/flann_kdtree.hpp>) and NanoflannKdTree3 (ifs::nanoflann,
 // <ifs/nanoflann/nanoflann_kdtree.hpp>), e.g. BasicGeneralizedIcp<NanoflannKdTree3>.
-// BENCHMARK.md ("Nearest neighbours for ICP") compares the three on 7-Scenes; which one `ifs
-// run` uses is said there.
+// BENCHMARK.md ("Nearest neighbours for ICP") compares the three on 7-Scenes: the packaged
+// trees build 2-2.5x faster and answer 1.9x faster on a full-resolution cloud (274k points),
+// but ICP's 3000-point lookups take twice as long with them (0.72 / 0.66 ms against 0.36 ms
+// per 3000 at 0.08 m), so a registration is 1.3-1.5x faster with KdTree3, which therefore
+// stays the default, in `ifs run` too. For full-resolution clouds pick a packaged index.
+// (The pipeline policies of dense_registration.hpp keep a PreparedCloud, i.e. KdTree3, per
+// frame, so they take the default instances.)
 //
 // A NeighbourIndex `I` (under C++20 the concept NeighbourIndexLike, concepts.hpp) provides
 //   I idx;                          default-constructible; need not be copyable or movable
