@@ -8,6 +8,7 @@
 #include <cstring>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +21,8 @@
 #endif
 
 #include <ifs/core/error.hpp>
+
+#include "depth_lookup.hpp"
 
 namespace ifs {
 namespace {
@@ -216,11 +219,8 @@ FrameFeatures FeatureExtractor::extract(const Frame& frame) const {
   const std::vector<int> keep = strongest(kps, s.max_features);
   out.detected = keep.size();
 
-  const DepthView& depth = frame.depth;
-  if (depth.empty()) return out;
-  const int dw = depth.width(), dh = depth.height();
-  const bool same_size = dw == gray.cols && dh == gray.rows;
-  const double sx = double(dw) / gray.cols, sy = double(dh) / gray.rows;
+  if (frame.depth.empty()) return out;
+  const detail::DepthRules rules{s.min_depth_m, s.max_depth_m, s.max_depth_step};
 
   const bool binary = out.descriptors.kind == Descriptors::Kind::kBinary;
   const int cols = desc.cols;
@@ -233,35 +233,10 @@ FrameFeatures FeatureExtractor::extract(const Frame& frame) const {
   rows.reserve(keep.size());
   for (int i : keep) {
     const cv::Point2f& p = kps[std::size_t(i)].pt;
-    // Depth-image coordinates of the keypoint: along its ray when color is not registered to
-    // depth, else the same pixel (pixel centres map onto pixel centres across sizes).
-    double ud = same_size ? p.x : (p.x + 0.5) * sx - 0.5;
-    double vd = same_size ? p.y : (p.y + 0.5) * sy - 0.5;
-    if (!frame.color_registered()) {
-      const Eigen::Vector2d d = frame.color_to_depth_pixel(p.x, p.y);
-      ud = d.x();
-      vd = d.y();
-    }
-    const int u = int(std::lround(ud)), v = int(std::lround(vd));
-    if (u < 0 || v < 0 || u >= dw || v >= dh) continue;
-    float z = depth.at_m(u, v);
-    if (!(z >= s.min_depth_m && z <= s.max_depth_m)) continue;
-    if (s.max_depth_step > 0.0f) {
-      // Corners often sit on depth edges, where the nearest depth pixel may lie on either side:
-      // drop keypoints whose 3x3 depth neighbourhood is incomplete or spans more than
-      // max_depth_step * z, and take the neighbourhood's median otherwise.
-      if (u < 1 || v < 1 || u + 1 >= dw || v + 1 >= dh) continue;
-      float nb[9];
-      int n = 0;
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du) nb[n++] = depth.at_m(u + du, v + dv);
-      std::sort(nb, nb + 9);
-      if (!(nb[0] > 0.0f) || nb[8] - nb[0] > s.max_depth_step * z) continue;
-      z = nb[4];
-      if (!(z >= s.min_depth_m && z <= s.max_depth_m)) continue;
-    }
+    const std::optional<Eigen::Vector3d> x = detail::lift_color_pixel(frame, p.x, p.y, gray.cols, gray.rows, rules);
+    if (!x) continue;
     out.keypoints.emplace_back(p.x, p.y);
-    out.points.push_back(k.back_project(ud, vd, z));
+    out.points.push_back(*x);
     rows.push_back(i);
   }
 
