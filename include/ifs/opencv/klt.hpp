@@ -2,11 +2,17 @@
 // Copyright (c) 2026 The ifs authors
 // Shi-Tomasi corners tracked with pyramidal Lucas-Kanade (KLT) as a correspondence policy:
 // corners in the origin frame's gray image, tracked into the candidate, checked forward-
-// backward, and lifted to 3D on both ends with the frames' depth. Needs ifs::opencv; this
-// header itself includes no OpenCV header.
+// backward, and lifted to 3D on both ends with the frames' depth. Two ways to get there:
+//   KltTracker  origin -> candidate in one step (direct). Right for neighbouring frames only:
+//               KLT assumes small motion, and the IFS window reaches 30 frames ahead.
+//   KltChain    frame by frame through every frame between them (origin -> f+1 -> ... ->
+//               candidate), each step forward-backward checked, a track dropped once lost;
+//               incremental per origin, so the IFS's N registrations cost N steps.
+// Needs ifs::opencv; this header itself includes no OpenCV header.
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,12 +45,16 @@ struct KltSettings {
 };
 
 /// One corner and where KLT put it in the candidate (color-image pixels of each frame).
+/// Through a chain (KltChain), a track lost at an earlier step is not followed further: it has
+/// tracked = fb_ok = false and candidate_px where it was last seen.
 struct KltTrack {
   Eigen::Vector2f origin_px = Eigen::Vector2f::Zero();
   Eigen::Vector2f candidate_px = Eigen::Vector2f::Zero();
-  float fb_error_px = 0.0f;  ///< round-trip miss (0 when the check is off or the track was lost)
-  bool tracked = false;      ///< KLT found it in the candidate (inside the image)
-  bool fb_ok = false;        ///< tracked and passed the forward-backward check
+  /// Round-trip miss (0 when the check is off or the track was lost); through a chain, the
+  /// largest of its steps' misses.
+  float fb_error_px = 0.0f;
+  bool tracked = false;      ///< KLT followed it into the candidate (inside the image), every step
+  bool fb_ok = false;        ///< tracked and passed the forward-backward check, every step
   bool lifted = false;       ///< fb_ok and both ends have valid depth: it is a correspondence
 };
 
@@ -52,6 +62,7 @@ struct KltResult {
   std::vector<KltTrack> tracks;     ///< one per corner, in detection order (strongest first)
   Correspondences correspondences;  ///< the lifted tracks, in track order
   std::vector<int> track_of;        ///< correspondence i comes from tracks[track_of[i]]
+  std::size_t steps = 1;            ///< KLT steps from the origin to the candidate (1: direct)
   std::size_t corners() const noexcept { return tracks.size(); }
   std::size_t tracked() const noexcept;
   std::size_t fb_passed() const noexcept;
@@ -73,6 +84,71 @@ class KltTracker {
 
   /// The same with the 2D tracks and the per-track outcome.
   KltResult track_detailed(const Frame& origin, const Frame& candidate) const;
+};
+
+/// KLT through the frames between the origin and the candidate, incrementally.
+///
+/// Feed it every frame of the stream, in order (add); then track(origin, candidate) follows
+/// the origin's corners frame by frame through the frames added between the two (their index
+/// strictly between the origin's and the candidate's) and finally into the candidate. Each
+/// step is KltTracker's step (forward, then the forward-backward check against the previous
+/// frame); a track lost at a step is dropped for the rest of the chain. The path of one
+/// origin is computed once and kept: tracking the origin into its window's frames in order
+/// (what the IFS does) costs one KLT step per frame, not one chain per candidate, and asking
+/// again for a frame already reached returns the kept step. Chains are keyed by the origin's
+/// frame index; when the origin changes, a new chain starts from it (the old one is kept
+/// only while its origin frame is still held, so alternating origins, as `--full-matrix`
+/// does, stay incremental too).
+///
+/// With no frame added between the two, the chain is one step and gives exactly
+/// KltTracker's result (the consecutive selector: chain length 1 = direct KLT).
+///
+/// Frames are identified by Frame::index and held weakly: add() keeps a weak_ptr, so a frame
+/// lives as long as the caller keeps it (in `ifs run`, the pipeline's feature store holds each
+/// buffered frame in FrameFeatures::dense until the window has passed it); frames the caller
+/// has let go are forgotten, and the chain goes through the frames it still holds. The origin
+/// and the candidate are passed to track() and need not have been added.
+///
+/// In a Pipeline no hook is needed: the Store's extractor sees every frame once, in order,
+/// the frames the selector will skip included, so it feeds the chain (keeping the frame in
+/// FrameFeatures::dense, e.g. DenseData::frame, and adding an aliasing shared_ptr to it), and
+/// the estimator, which gets the origin's and the candidate's FrameFeatures, calls track().
+/// `ifs run --correspondence klt` does exactly this (src/cli/cmd_run.cpp).
+///
+/// Deterministic; not thread-safe (track() updates the chains). A moved-from chain may only be
+/// assigned to or destroyed.
+class KltChain {
+ public:
+  KltChain();
+  /// Throws InvalidArgument for bad settings (check_klt_settings).
+  explicit KltChain(KltSettings s);
+  ~KltChain();
+  KltChain(KltChain&&) noexcept;
+  KltChain& operator=(KltChain&&) noexcept;
+  KltChain(const KltChain&) = delete;
+  KltChain& operator=(const KltChain&) = delete;
+
+  /// Settings of detection and of every step (fixed: the kept chains were computed with them).
+  const KltSettings& settings() const noexcept;
+
+  /// The next frame of the stream (held weakly, see above). Throws InvalidArgument for a null
+  /// frame or an index not above the last one added.
+  void add(std::shared_ptr<const Frame> frame);
+
+  /// 3D-3D correspondences origin -> candidate through the added frames between them. Throws
+  /// as KltTracker::track does, and for a candidate whose index is not above the origin's.
+  Correspondences track(const Frame& origin, const Frame& candidate);
+  /// The same with the 2D tracks, the per-track outcome and the number of steps.
+  KltResult track_detailed(const Frame& origin, const Frame& candidate);
+
+  std::size_t frames_held() const;         ///< frames added and still alive
+  std::size_t chains() const noexcept;     ///< origins whose chain is kept
+  std::size_t steps_computed() const noexcept;  ///< KLT steps computed since construction
+  void clear();                             ///< forgets every frame and chain
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Throws InvalidArgument for settings outside the ranges documented at KltSettings.
