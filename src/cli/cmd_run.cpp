@@ -70,6 +70,7 @@ struct RunArgs {
   bool full_matrix = false;
   std::string estimator = "ransac";
   std::string correspondence = "descriptors";
+  std::string klt_mode = "chain";
   std::string dense = "gicp";
   int dense_points = CloudSettings{}.max_points;
 };
@@ -211,15 +212,33 @@ void make_registration(const RunArgs& a, const FeatureSettings& fs_settings, con
     else
       throw InvalidArgument("--estimator '" + a.estimator + "': expected ransac, icp, plane-icp, gicp or hybrid");
   }
+  if (a.klt_mode != "chain" && a.klt_mode != "direct")
+    throw InvalidArgument("--klt-mode '" + a.klt_mode + "': expected chain or direct");
   if (a.correspondence == "klt") {
     // Shi-Tomasi corners of the origin tracked into the candidate (KLT, forward-backward
     // checked) replace the descriptor matches; the estimator is the one chosen above.
-    const KltTracker klt;
-    est.fn = [klt, inner = est.fn](const Correspondences&, const FrameFeatures& o, const FrameFeatures& k) {
+    // chain: through every frame between the two. The KltChain sees each frame as the store
+    // extracts it (every frame, in order, skipped ones too) and holds it weakly through the
+    // DenseData the store keeps, so it forgets a frame when the window has passed it.
+    // direct: origin -> candidate in one step.
+    std::function<Correspondences(const Frame&, const Frame&)> track;
+    if (a.klt_mode == "chain") {
+      auto chain = std::make_shared<KltChain>();
+      ex.fn = [chain, inner = ex.fn](const Frame& f) {
+        FrameFeatures out = inner(f);
+        if (const DenseData* d = dense_data(out); d && !d->frame.color.empty())
+          chain->add(std::shared_ptr<const Frame>(out.dense, &d->frame));
+        return out;
+      };
+      track = [chain](const Frame& o, const Frame& k) { return chain->track(o, k); };
+    } else {
+      track = [klt = KltTracker{}](const Frame& o, const Frame& k) { return klt.track(o, k); };
+    }
+    est.fn = [track, inner = est.fn](const Correspondences&, const FrameFeatures& o, const FrameFeatures& k) {
       const DenseData* od = dense_data(o);
       const DenseData* kd = dense_data(k);
       const Correspondences c = od && kd && !od->frame.color.empty() && !kd->frame.color.empty()
-                                    ? klt.track(od->frame, kd->frame)
+                                    ? track(od->frame, kd->frame)
                                     : Correspondences{};
       return inner(c, o, k);
     };
@@ -411,6 +430,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"full_matrix", a.full_matrix},
                      {"estimator", a.estimator},
                      {"correspondence", a.correspondence},
+                     {"klt_mode", a.klt_mode},
                      {"dense", a.dense},
                      {"dense_points", a.dense_points}};
   std::size_t registered = 0;
@@ -502,6 +522,10 @@ void add_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--correspondence", a->correspondence,
                  "descriptors (feature matching) | klt (Shi-Tomasi corners tracked by pyramidal KLT)")
+      ->capture_default_str();
+  cmd->add_option("--klt-mode", a->klt_mode,
+                 "With --correspondence klt: chain (frame by frame from the origin through every frame up to "
+                 "the candidate, each step forward-backward checked) | direct (origin -> candidate in one step)")
       ->capture_default_str();
   cmd->add_option("--dense", a->dense, "The hybrid's refinement: icp | plane-icp | gicp")->capture_default_str();
   cmd->add_option("--dense-points", a->dense_points, "Point budget of the dense clouds")
