@@ -53,6 +53,7 @@ struct RunArgs {
   std::string features = "orb";
   int max_features = FeatureSettings{}.max_features;
   float max_depth_step = FeatureSettings{}.max_depth_step;
+  int orb_fast_threshold = FeatureSettings{}.orb_fast_threshold;
   std::string matcher = "bf";
   float ratio = MatcherSettings{}.ratio;
   bool mutual = false;
@@ -251,6 +252,7 @@ void run_with_selector(FrameSource& src, const RunArgs& a, RunRecord& rec, Voxel
   fs_settings.type = parse_feature_type(a.features);
   fs_settings.max_features = a.max_features;
   fs_settings.max_depth_step = a.max_depth_step;
+  fs_settings.orb_fast_threshold = a.orb_fast_threshold;
   RansacSettings rs;
   rs.inlier_threshold_m = a.ransac_threshold_m;
   rs.max_iterations = a.ransac_iterations;
@@ -409,6 +411,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"features", a.features},
                      {"max_features", a.max_features},
                      {"max_depth_step", a.max_depth_step},
+                     {"orb_fast_threshold", a.orb_fast_threshold},
                      {"matcher", a.matcher},
                      {"ratio", a.ratio},
                      {"mutual", a.mutual},
@@ -513,6 +516,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--max-depth-step", a->max_depth_step,
                  "Drop keypoints on depth edges: 3x3 depth spread above this fraction of z (0: off)")
       ->capture_default_str();
+  cmd->add_option("--orb-fast-threshold", a->orb_fast_threshold, "ORB's FAST corner threshold [gray levels]; lower finds corners on plain, low-contrast walls (the hallway: 7)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--matcher", a->matcher, "bf (brute force: fastest for binary descriptors) | flann (LSH / KD-tree)")->capture_default_str();
   cmd->add_option("--ratio", a->ratio, "Lowe's ratio test")->capture_default_str();
   cmd->add_flag("--mutual", a->mutual, "Keep only mutual nearest-neighbour matches");

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // `ifs synth hallway`: a TUM folder with ground truth that `ifs info` reads as it is.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -77,6 +80,39 @@ TEST(SynthCli, BadArguments) {
   const nlohmann::json hj = nlohmann::json::parse(slurp(d / "hallway.json"));
   EXPECT_EQ(hj["trial"], "custom");
   EXPECT_EQ(long(hj["frames"]), 5);
+}
+
+// The plain stretch's walls are low in contrast: ORB at OpenCV's FAST threshold (20 gray levels)
+// finds a few dozen keypoints per frame there, at 7 (what `ifs demo` uses on the hallway) about
+// ten times more. Measured (this trial, seed 3): median 58 against 772 keypoints per frame.
+TEST(SynthCli, PlainWallsNeedALowerFastThreshold) {
+  const fs::path data = scratch("synth-plain");
+  ASSERT_EQ(run_ifs("synth hallway --trial medium1 --length 4 --featureless-start 0 --featureless-length 10 --seed 3 "
+                    "--quiet --out " + q(data), 180).exit_code, 0);
+  std::vector<int> median;
+  for (int threshold : {20, 7}) {
+    const fs::path out = scratch("synth-plain-run-" + std::to_string(threshold));
+    const CliResult r = run_ifs("run " + q(data) + " --no-map --quiet --orb-fast-threshold " +
+                                std::to_string(threshold) + " --out " + q(out), 180);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(int(nlohmann::json::parse(slurp(out / "run.json"))["parameters"]["orb_fast_threshold"]), threshold);
+    std::ifstream csv(out / "frames.csv");
+    std::string line;
+    std::getline(csv, line);
+    ASSERT_EQ(line.rfind("index,timestamp,inliers,valid,selected,sharpness,features,", 0), 0u) << line;
+    std::vector<int> features;
+    while (std::getline(csv, line)) {
+      std::stringstream row(line);
+      std::string cell;
+      for (int c = 0; c <= 6; ++c) std::getline(row, cell, ',');
+      features.push_back(std::stoi(cell));
+    }
+    ASSERT_EQ(features.size(), 75u);
+    std::nth_element(features.begin(), features.begin() + 37, features.end());
+    median.push_back(features[37]);
+  }
+  EXPECT_LT(median[0], 150);
+  EXPECT_GT(median[1], 5 * median[0]);
 }
 
 }  // namespace
