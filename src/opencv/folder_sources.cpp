@@ -22,6 +22,7 @@
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/pose.hpp>
+#include <ifs/core/redwood_log.hpp>
 #include <ifs/core/tum_io.hpp>
 #include <ifs/core/tum_lists.hpp>
 #include <ifs/opencv/cv_adaptors.hpp>
@@ -123,8 +124,8 @@ void check_k(const PinholeIntrinsics& k, const std::string& path) {
 }
 
 /// Every number in a small text file (spaces, tabs or commas between them). Throws InputError
-/// naming the file and line for a field that is not a number, prefixed by `not_a_number`.
-std::vector<double> read_numbers(const std::string& path, const std::string& not_a_number) {
+/// naming the file and line for a field that is not a number.
+std::vector<double> read_numbers(const std::string& path) {
   const std::string text = read_text(path);
   std::istringstream in(text);
   std::string line;
@@ -134,7 +135,7 @@ std::vector<double> read_numbers(const std::string& path, const std::string& not
     ++lineno;
     for (const std::string& f : detail::split_fields(line)) {
       double x = 0.0;
-      if (!detail::parse_double(f, x)) throw InputError(path, not_a_number + ": '" + f + "'", lineno);
+      if (!detail::parse_double(f, x)) throw InputError(path, "not a number: '" + f + "'", lineno);
       v.push_back(x);
     }
   }
@@ -143,7 +144,7 @@ std::vector<double> read_numbers(const std::string& path, const std::string& not
 
 /// A 3x3 K matrix as 9 numbers (row-major), e.g. 7-Scenes' camera-intrinsics.txt.
 PinholeIntrinsics read_k_matrix_file(const std::string& path) {
-  const std::vector<double> v = read_numbers(path, "not a number");
+  const std::vector<double> v = read_numbers(path);
   if (v.size() != 9)
     throw InputError(path, "expected a 3x3 intrinsics matrix (9 numbers), found " + std::to_string(v.size()));
   if (v[1] != 0.0 || v[3] != 0.0 || v[6] != 0.0 || v[7] != 0.0 || v[8] != 1.0)
@@ -259,28 +260,6 @@ std::optional<PinholeIntrinsics> folder_intrinsics_file(const fs::path& folder) 
 }
 
 // ---- poses -----------------------------------------------------------------------------
-
-/// A 4x4 row-major T_world_camera (7-Scenes frame-N.pose.txt). The rotation part is
-/// re-orthonormalised (KinectFusion's matrices are a little off).
-Pose read_pose_matrix_file(const std::string& path) {
-  const std::vector<double> v = read_numbers(path, "not a finite number");
-  if (v.size() != 16)
-    throw InputError(path, "expected a 4x4 pose matrix (16 numbers), found " + std::to_string(v.size()));
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = v[std::size_t(r * 4 + c)];
-  if (std::abs(M(3, 0)) > 1e-6 || std::abs(M(3, 1)) > 1e-6 || std::abs(M(3, 2)) > 1e-6 ||
-      std::abs(M(3, 3) - 1.0) > 1e-6)
-    throw InputError(path, "the last row of the pose matrix is not 0 0 0 1");
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-  if (!(err < 0.05) || R.determinant() <= 0.0)
-    throw InputError(path, "the pose matrix's 3x3 part is not a rotation");
-  Pose T = Pose::Identity();
-  T.linear() = orthonormalize(R);
-  T.translation() = M.topRightCorner<3, 1>();
-  return T;
-}
 
 /// pose.txt of a pose-list folder: one "tx ty tz qx qy qz qw" (T_world_camera) per frame.
 std::vector<Pose> read_pose_lines(const std::string& path) {
@@ -486,7 +465,7 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
     f.depth = join(dir, e.depth);
     if (!e.pose.empty()) {
       if (!gt) gt.emplace();
-      gt->push_back(f.timestamp_s, read_pose_matrix_file(join(dir, e.pose)));
+      gt->push_back(f.timestamp_s, read_pose_matrix(join(dir, e.pose)));
     }
     files.push_back(std::move(f));
   }

@@ -265,13 +265,17 @@ TEST(FolderBadInput, MalformedPoseMatrixFile) {
   const fs::path dir = test::make_7scenes("lib-bad-pose-matrix", 2);
   const fs::path bad = dir / frame_name(1, "pose.txt");
   test::write_text(bad, "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0\n");
-  expect_input_error(read_all(dir), bad, 0, "expected a 4x4 pose matrix (16 numbers), found 15");
+  expect_input_error(read_all(dir), bad, 4, "expected 4 numbers in a pose matrix row, found 3");
+  test::write_text(bad, "1 0 0 0\n0 1 0 0\n0 0 1 0\n");
+  expect_input_error(read_all(dir), bad, 3, "file ends inside a 4x4 pose matrix (row 4 missing)");
   test::write_text(bad, "1 0 0 0\n0 1 0 0\n0 0 x 0\n0 0 0 1\n");
-  expect_input_error(read_all(dir), bad, 3, "not a finite number: 'x'");
+  expect_input_error(read_all(dir), bad, 3, "not a number: 'x'");
   test::write_text(bad, "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 1 1\n");
-  expect_input_error(read_all(dir), bad, 0, "last row");
+  expect_input_error(read_all(dir), bad, 4, "last row of a pose matrix is not 0 0 0 1");
   test::write_text(bad, "2 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
-  expect_input_error(read_all(dir), bad, 0, "not a rotation");
+  expect_input_error(read_all(dir), bad, 4, "not a rotation");
+  test::write_text(bad, "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n1\n");
+  expect_input_error(read_all(dir), bad, 5, "extra content after the 4x4 matrix");
 }
 
 TEST(FolderBadInput, MalformedIntrinsicsFile) {

@@ -33,8 +33,9 @@ inline bool next_content_line(std::istream& in, std::string& line, std::size_t& 
   return false;
 }
 
-/// Reads the four rows of a 4x4 pose; the rotation is re-orthonormalised, the last row must be
-/// 0 0 0 1 (within 1e-6).
+/// Reads the four rows of a 4x4 pose; the last row must be 0 0 0 1 (within 1e-6) and the 3x3
+/// part a rotation (R^T R within 0.05 of the identity, det > 0: files print 6-7 digits), which
+/// is re-orthonormalised.
 inline Pose read_matrix_rows(std::istream& in, const std::string& name, std::size_t& lineno) {
   Eigen::Matrix4d M;
   std::string line;
@@ -51,8 +52,11 @@ inline Pose read_matrix_rows(std::istream& in, const std::string& name, std::siz
   }
   if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
     throw InputError(name, "last row of a pose matrix is not 0 0 0 1", lineno);
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  if (!((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 0.05) || !(R.determinant() > 0.0))
+    throw InputError(name, "the 3x3 part of a pose matrix is not a rotation", lineno);
   Pose T = Pose::Identity();
-  T.linear() = orthonormalize(M.topLeftCorner<3, 3>());
+  T.linear() = orthonormalize(R);
   T.translation() = M.topRightCorner<3, 1>();
   return T;
 }
