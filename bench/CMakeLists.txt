@@ -30,3 +30,31 @@ if(TARGET ifs_flann)
   target_compile_definitions(ifs_bench_pipeline PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
   ifs_target_warnings(ifs_bench_pipeline)
 endif()
+
+# The registration estimators against OpenCV's rgbd odometry (contrib) and, where PCL 1.13 is
+# installed (libpcl-dev), PCL's ICP / GICP, on 7-Scenes pairs (a plain program, like the above).
+# PCL's config finds VTK, whose MPI target needs the C language: enabled here, for this only.
+if(TARGET opencv_rgbd)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(ifs_bench_registration ${CMAKE_CURRENT_SOURCE_DIR}/bench_registration.cpp)
+  target_link_libraries(ifs_bench_registration PRIVATE ifs::opencv nlohmann_json::nlohmann_json ${OpenCV_LIBS} opencv_rgbd)
+  target_include_directories(ifs_bench_registration PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(ifs_bench_registration PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
+  ifs_target_warnings(ifs_bench_registration)
+  enable_language(C)
+  find_package(PCL 1.13 QUIET COMPONENTS common registration kdtree filters)
+  if(PCL_FOUND)
+    target_include_directories(ifs_bench_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_link_libraries(ifs_bench_registration PRIVATE ${PCL_REGISTRATION_LIBRARIES} ${PCL_KDTREE_LIBRARIES}
+                          ${PCL_SEARCH_LIBRARIES} ${PCL_COMMON_LIBRARIES})
+    target_compile_definitions(ifs_bench_registration PRIVATE IFS_BENCH_HAVE_PCL=1)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12 reports Eigen's 4-float loads of 3-vectors inside PCL's templates (a false positive).
+      target_compile_options(ifs_bench_registration PRIVATE -Wno-array-bounds)
+    endif()
+  else()
+    message(STATUS "ifs: PCL 1.13 not found, ifs_bench_registration runs without the PCL peers")
+  endif()
+else()
+  message(STATUS "ifs: OpenCV's rgbd module not found, ifs_bench_registration is not built")
+endif()
