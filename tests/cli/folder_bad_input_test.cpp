@@ -105,7 +105,7 @@ TEST(FolderBadInputCli, MalformedPoseMatrix) {
   const fs::path dir = make_7scenes("cli-bad-pose-matrix", 2);
   const fs::path bad = dir / frame_name(1, "pose.txt");
   write_text(bad, "1 0 0 0\n0 1 0 0\n0 0 1 0\n");
-  expect_info_error(dir, bad.string(), "expected a 4x4 pose matrix (16 numbers), found 12");
+  expect_info_error(dir, bad.string() + ":3", "file ends inside a 4x4 pose matrix (row 4 missing)");
 }
 
 }  // namespace
