@@ -3,6 +3,7 @@
 // `ifs eval ape|rpe GT EST` and `ifs eval waypoints WAYPOINTS EST`: trajectory metrics
 // (definitions in ifs/core/metrics.hpp).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,10 +14,14 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/metrics.hpp>
@@ -131,14 +136,31 @@ void print_stats(const char* title, const ErrorStats& s, const char* unit) {
               s.rmse, s.mean, s.median, s.std, s.min, s.max, s.sse);
 }
 
-// ---- SVG plot ----------------------------------------------------------------------------
+// ---- plot ---------------------------------------------------------------------------------
+
+/// The eval figure in pixels: drawn once, written as SVG or PNG.
+struct Figure {
+  struct Line {
+    std::vector<std::pair<double, double>> pts;
+    cv::Scalar bgr;
+    const char* svg_color;
+    double width;
+  };
+  struct Text {
+    double x, y;
+    std::string s;
+    double size;  ///< font size [px]
+  };
+  int width = 600, height = 760;
+  std::vector<Line> lines;
+  std::vector<Text> texts;
+  double box[4] = {0, 0, 0, 0};  ///< the error strip's frame: x, y, w, h
+};
 
 /// Top view (the two axes along which the ground truth extends most) of ground truth and aligned
 /// estimate, and below it the error along the trajectory.
-void write_svg(const std::string& path, const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& est,
-               const std::vector<double>& err, const std::string& err_label) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, "cannot open for writing");
+Figure eval_figure(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& est,
+                   const std::vector<double>& err, const std::string& err_label) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   for (const auto* v : {&gt, &est})
     for (const auto& p : *v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -149,34 +171,102 @@ void write_svg(const std::string& path, const std::vector<Eigen::Vector3d>& gt, 
   const int u = std::min(ax[0], ax[1]), v = std::max(ax[0], ax[1]);
   const double W = 600, H = 600, M = 40, SH = 160;
   const double span = std::max({hi(u) - lo(u), hi(v) - lo(v), 1e-9});
-  auto X = [&](const Eigen::Vector3d& p) { return M + (p(u) - lo(u)) / span * (W - 2 * M); };
-  auto Y = [&](const Eigen::Vector3d& p) { return H - M - (p(v) - lo(v)) / span * (H - 2 * M); };
-  const char* names = "xyz";
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H + SH << "\" viewBox=\"0 0 "
-      << W << ' ' << H + SH << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  out << "<text x=\"" << M << "\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\">top view (" << names[u] << ", "
-      << names[v] << ") [m], span " << span << " m: ground truth (black), aligned estimate (red)</text>\n";
-  auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, const char* color) {
-    out << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\" points=\"";
-    for (const auto& p : pts) out << X(p) << ',' << Y(p) << ' ';
-    out << "\"/>\n";
+  auto top_view = [&](const std::vector<Eigen::Vector3d>& pts) {
+    std::vector<std::pair<double, double>> out;
+    for (const auto& p : pts)
+      out.emplace_back(M + (p(u) - lo(u)) / span * (W - 2 * M), H - M - (p(v) - lo(v)) / span * (H - 2 * M));
+    return out;
   };
-  polyline(gt, "black");
-  polyline(est, "red");
-  // Error strip.
+  Figure f;
+  f.width = int(W);
+  f.height = int(H + SH);
+  const char* names = "xyz";
+  std::ostringstream title;
+  title << "top view (" << names[u] << ", " << names[v] << ") [m], span " << span
+        << " m: ground truth (black), aligned estimate (red)";
+  f.texts.push_back({M, 20, title.str(), 14});
+  f.lines.push_back({top_view(gt), cv::Scalar(0, 0, 0), "black", 1.5});
+  f.lines.push_back({top_view(est), cv::Scalar(0, 0, 220), "red", 1.5});
   const double top = H + 10, bottom = H + SH - 25;
   const double emax = err.empty() ? 1.0 : std::max(*std::max_element(err.begin(), err.end()), 1e-12);
-  out << "<rect x=\"" << M << "\" y=\"" << top << "\" width=\"" << W - 2 * M << "\" height=\"" << bottom - top
+  f.box[0] = M, f.box[1] = top, f.box[2] = W - 2 * M, f.box[3] = bottom - top;
+  Figure::Line strip{{}, cv::Scalar(220, 0, 0), "blue", 1.0};
+  for (std::size_t k = 0; k < err.size(); ++k)
+    strip.pts.emplace_back(M + (err.size() > 1 ? double(k) / double(err.size() - 1) : 0.0) * (W - 2 * M),
+                           bottom - err[k] / emax * (bottom - top));
+  f.lines.push_back(std::move(strip));
+  std::ostringstream caption;
+  caption << err_label << " along the trajectory, max " << emax;
+  f.texts.push_back({M, H + SH - 8, caption.str(), 12});
+  return f;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
+void write_svg(const std::string& path, const Figure& f) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot open for writing");
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.width << "\" height=\"" << f.height
+      << "\" viewBox=\"0 0 " << f.width << ' ' << f.height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  out << "<rect x=\"" << f.box[0] << "\" y=\"" << f.box[1] << "\" width=\"" << f.box[2] << "\" height=\"" << f.box[3]
       << "\" fill=\"none\" stroke=\"gray\"/>\n";
-  out << "<polyline fill=\"none\" stroke=\"blue\" stroke-width=\"1\" points=\"";
-  for (std::size_t k = 0; k < err.size(); ++k) {
-    const double x = M + (err.size() > 1 ? double(k) / double(err.size() - 1) : 0.0) * (W - 2 * M);
-    out << x << ',' << bottom - err[k] / emax * (bottom - top) << ' ';
+  for (const auto& l : f.lines) {
+    out << "<polyline fill=\"none\" stroke=\"" << l.svg_color << "\" stroke-width=\"" << l.width << "\" points=\"";
+    for (const auto& [x, y] : l.pts) out << x << ',' << y << ' ';
+    out << "\"/>\n";
   }
-  out << "\"/>\n<text x=\"" << M << "\" y=\"" << H + SH - 8 << "\" font-family=\"sans-serif\" font-size=\"12\">"
-      << err_label << " along the trajectory, max " << emax << "</text>\n</svg>\n";
+  for (const auto& t : f.texts)
+    out << "<text x=\"" << t.x << "\" y=\"" << t.y << "\" font-family=\"sans-serif\" font-size=\"" << t.size << "\">"
+        << xml_escape(t.s) << "</text>\n";
+  out << "</svg>\n";
   if (!out) throw InputError(path, "write failed");
+}
+
+void write_png(const std::string& path, const Figure& f) {
+  cv::Mat img(f.height, f.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::rectangle(img, cv::Rect2d(f.box[0], f.box[1], f.box[2], f.box[3]), cv::Scalar(128, 128, 128), 1, cv::LINE_AA);
+  constexpr int kShift = 4;  // sub-pixel coordinates: 1/16 px
+  for (const auto& l : f.lines) {
+    std::vector<cv::Point> pts;
+    for (const auto& [x, y] : l.pts) pts.emplace_back(int(std::lround(x * 16.0)), int(std::lround(y * 16.0)));
+    const std::vector<std::vector<cv::Point>> poly{pts};
+    if (!pts.empty()) cv::polylines(img, poly, false, l.bgr, std::max(1, int(std::lround(l.width))), cv::LINE_AA, kShift);
+  }
+  for (const auto& t : f.texts) {
+    // Hershey glyphs are wider than a sans-serif font's: shrink a line to fit the image.
+    double scale = t.size / 30.0;
+    int baseline = 0;
+    const int w = cv::getTextSize(t.s, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width;
+    if (w > 0 && t.x + w > f.width - 5) scale *= (f.width - 5 - t.x) / w;
+    cv::putText(img, t.s, cv::Point(int(t.x), int(t.y)), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+  }
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, img);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) throw InputError(path, "cannot write the PNG");
+}
+
+/// --plot FILE.svg or FILE.png.
+void write_plot(const std::string& path, const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& est,
+                const std::vector<double>& err, const std::string& err_label) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const Figure f = eval_figure(gt, est, err, err_label);
+  if (ext == ".svg")
+    write_svg(path, f);
+  else if (ext == ".png")
+    write_png(path, f);
+  else
+    throw InvalidArgument("--plot '" + path + "': expected a .svg or .png file name");
 }
 
 std::vector<Eigen::Vector3d> positions(const std::vector<Pose>& poses) {
@@ -188,7 +278,7 @@ std::vector<Eigen::Vector3d> positions(const std::vector<Pose>& poses) {
 void save_outputs(const CommonArgs& a, const Trajectory& est, const AlignedPairs& d, const std::vector<double>& err,
                   const std::string& label) {
   if (!a.save_aligned.empty()) write_tum(a.save_aligned, apply_alignment(est, d.alignment));
-  if (!a.plot.empty()) write_svg(a.plot, positions(d.gt), positions(d.est_aligned), err, label);
+  if (!a.plot.empty()) write_plot(a.plot, positions(d.gt), positions(d.est_aligned), err, label);
 }
 
 // ---- subcommands -------------------------------------------------------------------------
@@ -274,7 +364,7 @@ void run_waypoints(const CommonArgs& a) {
   const Trajectory est = read_estimate(a.est);
   const WaypointResult r = waypoint_error(wp, est, a.fps, o.align, a.est);
   if (!a.save_aligned.empty()) write_tum(a.save_aligned, apply_alignment(est, r.alignment));
-  if (!a.plot.empty()) write_svg(a.plot, r.waypoint_m, r.estimate_aligned_m, r.errors_m, "waypoint error [m]");
+  if (!a.plot.empty()) write_plot(a.plot, r.waypoint_m, r.estimate_aligned_m, r.errors_m, "waypoint error [m]");
   if (a.json) {
     nlohmann::json j = result_json(r.translation, nullptr, r.alignment, o.align);
     j["metric"] = "waypoints";
@@ -307,7 +397,7 @@ void add_common(CLI::App& cmd, CommonArgs& a, const std::string& first, const st
   cmd.add_flag("--align-origin", a.align_origin, "Align the first associated poses");
   cmd.add_flag("--json", a.json, "Print the figures as JSON");
   cmd.add_option("--save-aligned", a.save_aligned, "Write the aligned estimate (TUM)");
-  cmd.add_option("--plot", a.plot, "Write an SVG plot: top view and error along the trajectory");
+  cmd.add_option("--plot", a.plot, "Write a plot (FILE.svg or FILE.png): top view and error along the trajectory");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -132,6 +133,31 @@ TEST(EvalCli, SaveAlignedAndPlot) {
   std::size_t polylines = 0;
   for (auto p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1)) ++polylines;
   EXPECT_EQ(polylines, 3u);  // ground truth, estimate, error strip
+
+  // The same figure as a PNG: 600 x 760, the ground truth in black, the estimate in red, the
+  // error strip in blue, on white.
+  const auto png = run_ifs("eval ape " + kGt + " " + kEst + " --plot " + q(dir / "ape.png"));
+  ASSERT_EQ(png.exit_code, 0) << png.err;
+  const cv::Mat img = cv::imread((dir / "ape.png").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 600);
+  EXPECT_EQ(img.rows, 760);
+  int white = 0, black = 0, red = 0, blue = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      white += p[0] == 255 && p[1] == 255 && p[2] == 255;
+      black += p[0] < 40 && p[1] < 40 && p[2] < 40;
+      red += p[2] > 180 && p[1] < 60 && p[0] < 60;
+      blue += p[0] > 180 && p[1] < 60 && p[2] < 60;
+    }
+  EXPECT_GT(white, img.rows * img.cols * 8 / 10);
+  EXPECT_GT(black, 500);
+  EXPECT_GT(red, 500);
+  EXPECT_GT(blue, 200);
+  const auto bad = run_ifs("eval ape " + kGt + " " + kEst + " --plot " + q(dir / "ape.gif"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("expected a .svg or .png file name"), std::string::npos) << bad.err;
 }
 
 TEST(EvalCli, Waypoints) {
