@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <ifs/core/frame.hpp>
+#include <ifs/core/redwood_log.hpp>
 
 #include "test_data.hpp"
 
@@ -79,14 +80,11 @@ inline Frame seven_scenes_frame(int i) {
                          std::size_t(i));
 }
 
-/// The 4x4 camera-to-world pose of frame `i` (frame-NNNNNN.pose.txt, row-major).
+/// The 4x4 camera-to-world pose of frame `i` (frame-NNNNNN.pose.txt, row-major), as the library
+/// reads it: the rotation re-orthonormalised. (The files' rotation columns have norms of
+/// 0.99989-0.99996, which alone puts two equal rotations about 1 deg apart.)
 inline Eigen::Matrix4d seven_scenes_pose(int i) {
-  std::ifstream in(seven_scenes_stem(i) + ".pose.txt");
-  Eigen::Matrix4d t;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c)
-      if (!(in >> t(r, c))) throw std::runtime_error("cannot read pose of frame " + std::to_string(i));
-  return t;
+  return read_pose_matrix(seven_scenes_stem(i) + ".pose.txt").matrix();
 }
 
 }  // namespace ifs::test

@@ -2,12 +2,11 @@
 // Copyright (c) 2026 The ifs authors
 // Dense ICP on real 7-Scenes depth frames against the ground truth relative pose.
 //
-// 7-Scenes' ground truth comes from KinectFusion and carries about 1 deg of frame-to-frame
-// rotation jitter (data/7scenes-seq/SOURCE.txt): frames 0 and 1 are 0.98 deg apart by the ground
-// truth, 0.06 deg by all three estimators, and the depth residual is the same at both poses.
-// So rotation bounds against the ground truth are ~2 deg (measured up to 1.9 deg) and the
-// tighter checks are ground-truth free: ICP's residual is no worse than the ground truth's,
-// and relative poses compose (0->5->10 against 0->10).
+// The ground truth is KinectFusion's, read as the library reads it (rotations re-orthonormalised:
+// the files' 0.9999-norm columns alone put two equal rotations ~1 deg apart, the "1 deg
+// frame-to-frame jitter" of data/7scenes-seq/SOURCE.txt). Besides the bounds against it, two
+// checks are ground-truth free: ICP's residual is no worse than the ground truth's, and relative
+// poses compose (0->5->10 against 0->10).
 #include <cmath>
 #include <type_traits>
 #include <utility>
@@ -48,13 +47,14 @@ double residual_m(const PointCloud& origin, const PointCloud& cand, const Pose& 
 }
 
 // Measured on these pairs (identity start, defaults, 3000 random points per frame):
-//                       translation error (max)     rotation error (max; GT jitter ~1 deg)
-//   point-to-point      27 mm (300-310)             1.91 deg (700-710)
-//   point-to-plane      15 mm (900-910)             1.87 deg (900-910)
-//   GICP                15 mm (900-910)             1.87 deg (900-910)
+//                       translation error (max)     rotation error (max)
+//   point-to-point      27 mm (300-310)             1.24 deg (100-110)
+//   point-to-plane      15 mm (900-910)             0.79 deg (100-110)
+//   GICP                15 mm (900-910)             0.62 deg (100-110)
 template <class E> constexpr double kTolM = 0.022;
 template <> constexpr double kTolM<IcpPointToPoint> = 0.035;
-constexpr double kTolDeg = 2.3;
+template <class E> constexpr double kTolDeg = 1.0;
+template <> constexpr double kTolDeg<IcpPointToPoint> = 1.6;
 
 const std::vector<std::pair<int, int>> kPairs = {{0, 5}, {0, 10}, {100, 110}, {300, 310}, {500, 510}, {700, 710}, {900, 910}};
 
@@ -72,7 +72,7 @@ TYPED_TEST(IcpReal, AgreesWithGroundTruthOnNearbyPairs) {
     const Pose gt = gt_origin_candidate(i, j);
     ASSERT_TRUE(r.valid) << i << "-" << j << ": " << r.failure;
     EXPECT_LT(translation_error_m(r.T_origin_candidate, gt), kTolM<TypeParam>) << i << "-" << j;
-    EXPECT_LT(rotation_error_deg(r.T_origin_candidate, gt), kTolDeg) << i << "-" << j;
+    EXPECT_LT(rotation_error_deg(r.T_origin_candidate, gt), kTolDeg<TypeParam>) << i << "-" << j;
     EXPECT_GT(double(r.inliers) / double(c.size()), 0.9) << i << "-" << j;
     EXPECT_LT(r.inlier_rmse_m, 0.013) << i << "-" << j;  // measured 7.8-11.4 mm
     // Ground-truth free: the point-to-plane residual at the pose of an estimator that minimises
