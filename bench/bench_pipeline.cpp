@@ -13,8 +13,6 @@
 // --repeat R the configurations run R times, interleaved, and the table shows the median.
 // --cv-threads T sets OpenCV's thread count in each run (default: OpenCV's own, all cores).
 // Prints a table and writes the figures as JSON (default bench_pipeline.json).
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,6 +38,8 @@
 #include <ifs/flann/flann_matcher.hpp>
 #include <ifs/opencv/feature_extractor.hpp>
 #include <ifs/opencv/folder_sources.hpp>
+
+#include "bench_util.hpp"
 
 namespace {
 
@@ -152,69 +152,19 @@ json run_config(const Config& c, const fs::path& seq, std::size_t frames) {
   return run_pipeline<ifs::FlannMatcher, ifs::ConsecutiveSelector>(c, seq, frames, ifs::FlannMatcher(fsett));
 }
 
-/// Runs `c` in a child process; its JSON comes back through a pipe, its peak RSS from wait4.
+/// Runs `c` in a child process (bench_util.hpp): its JSON, peak RSS and CPU time come back.
 json run_in_child(const Config& c, const fs::path& seq, std::size_t frames, int cv_threads) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    close(fds[0]);
-    std::string out;
-    int code = 0;
-    try {
-      if (cv_threads > 0) cv::setNumThreads(cv_threads);
-      out = run_config(c, seq, frames).dump();
-    } catch (const std::exception& e) {
-      out = json{{"error", e.what()}}.dump();
-      code = 1;
-    }
-    for (std::size_t done = 0; done < out.size();) {
-      const ssize_t w = write(fds[1], out.data() + done, out.size() - done);
-      if (w <= 0) break;
-      done += std::size_t(w);
-    }
-    close(fds[1]);
-    _exit(code);
-  }
-  close(fds[1]);
-  std::string text;
-  char buf[4096];
-  for (ssize_t r; (r = read(fds[0], buf, sizeof buf)) > 0;) text.append(buf, std::size_t(r));
-  close(fds[0]);
-  int status = 0;
-  rusage ru{};
-  wait4(pid, &status, 0, &ru);
-  json j = text.empty() ? json{{"error", "child produced no output"}} : json::parse(text);
-  if (j.contains("error")) throw std::runtime_error(c.name + ": " + j["error"].get<std::string>());
-  j["peak_rss_mb"] = double(ru.ru_maxrss) / 1024.0;  // kilobytes on Linux
+  json j = ifs::bench::run_in_child(c.name, [&] {
+    if (cv_threads > 0) cv::setNumThreads(cv_threads);
+    return run_config(c, seq, frames);
+  });
   // CPU time of the child (all its threads): less sensitive than wall time to other load.
-  const double cpu = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  j["cpu_s"] = cpu;
-  j["fps_per_cpu_s"] = double(j["frames"]) / cpu;
+  j["fps_per_cpu_s"] = double(j["frames"]) / double(j["cpu_s"]);
   return j;
 }
 
-std::string first_line_with(const char* file, const char* key) {
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind(key, 0) == 0) return line.substr(line.find(':') + 1);
-  return "";
-}
-
-std::string loadavg() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+using ifs::bench::loadavg;
+using ifs::bench::median;
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr, "ifs_bench_pipeline: %s\nusage: ifs_bench_pipeline [DATA_DIR] [--frames N] [--repeat R] "
@@ -254,10 +204,7 @@ int main(int argc, char** argv) {
     }
   }
 
-  json machine = {{"hardware_threads", std::thread::hardware_concurrency()},
-                  {"cpu", first_line_with("/proc/cpuinfo", "model name")},
-                  {"memory", first_line_with("/proc/meminfo", "MemTotal")},
-                  {"loadavg_start", loadavg()}};
+  json machine = ifs::bench::machine_description();
   std::printf("ifs_bench_pipeline: %s, %zu frames, %zu repeat(s); cpu%s, %u threads, load %s\n", seq.c_str(), frames,
               repeat, machine["cpu"].get<std::string>().c_str(), std::thread::hardware_concurrency(),
               machine["loadavg_start"].get<std::string>().c_str());

@@ -32,8 +32,10 @@
 // for an Eigen::Vector3d q. Results are exact (no approximate search) and ties between
 // equidistant points go to the lower index, so every conforming index gives the same pairs,
 // hence the same registration; queries are const and may run on several threads.
-// The index answers the per-iteration nearest-neighbour queries of ICP and the k-nearest-
-// neighbour queries of GICP's covariances (estimate_covariances<Index>).
+// The index answers the per-iteration nearest-neighbour queries of ICP and, with
+// GeneralizedIcpSettings::covariance_source = kKnn, the k-nearest-neighbour queries of GICP's
+// covariances (estimate_covariances<Index>); by default GICP builds them from the organised
+// normals instead (covariances_from_normals), with no neighbour search.
 //
 // How a pipeline uses these. They are not RigidEstimator policies (ransac.hpp): they take two
 // frames (or two clouds) and an initial guess, not descriptor correspondences. A registration
@@ -125,9 +127,32 @@ struct IcpPointToPointSettings : IcpSettings {
 
 struct IcpPointToPlaneSettings : IcpSettings {};
 
+/// Where GICP's plane-to-plane covariances come from.
+enum class CovarianceSource {
+  /// From each point's normal (covariances_from_normals): with cloud_from_depth, the organised
+  /// normal of the depth image (points without one are dropped from the cloud), as in Segal et
+  /// al. 2009. No KD-tree or neighbour search. A cloud without normals falls back to kKnn.
+  kNormals,
+  /// From the covariance of each point's covariance_neighbours nearest neighbours in the
+  /// cloud (estimate_covariances<Index>): a KD-tree and a k-NN search per point.
+  kKnn,
+};
+
 struct GeneralizedIcpSettings : IcpSettings {
-  int covariance_neighbours = 20;   ///< k of the k-nearest-neighbour covariances
-  double covariance_epsilon = 1e-3; ///< eigenvalue along the normal (the others are 1)
+  /// The organised normals of GICP's clouds from a 17x17-pixel window sampled every 4th pixel
+  /// (the same 25 samples as the 9x9 / 2 default): with eps = 1e-3 the 9x9 window's noisier
+  /// normals left GICP unsettled on 12% of the 7-Scenes benchmark pairs (refused, mostly
+  /// at the iteration cap; 100 iterations no better), the wider one on 6%, as the k-NN covariances
+  /// (BENCHMARK.md, "Registration against the packaged peers").
+  GeneralizedIcpSettings() {
+    cloud.normal_radius_px = 8;
+    cloud.normal_step_px = 4;
+  }
+  CovarianceSource covariance_source = CovarianceSource::kNormals;
+  int covariance_neighbours = 20;   ///< k of the k-nearest-neighbour covariances (kKnn)
+  /// Variance along the normal, against 1 along the plane (Segal et al.'s epsilon): small makes
+  /// each point a plane (plane-to-plane), 1 a point (point-to-point).
+  double covariance_epsilon = 1e-3;
 };
 
 /// An origin cloud with its NeighbourIndex, built once and reused for many candidates. Copies
@@ -458,7 +483,8 @@ class BasicIcpPointToPlane {
 
 /// Generalized ICP (plane-to-plane): minimises sum w d^T (C_o + R C_c R^T)^-1 d with
 /// d = q_origin - T p_candidate by Gauss-Newton (the combined covariance fixed per
-/// iteration). Needs covariances on both clouds (estimate_covariances; make_cloud adds them).
+/// iteration). Needs covariances on both clouds (make_cloud and prepare add them: from the
+/// normals by default, settings.covariance_source).
 template <class Index = KdTree3>
 class BasicGeneralizedIcp {
  public:
@@ -472,15 +498,22 @@ class BasicGeneralizedIcp {
 
   static constexpr const char* name() noexcept { return "gicp"; }
 
-  /// The frame's cloud with what this estimator needs (points, normals, covariances).
+  /// The frame's cloud with what this estimator needs (points, normals, covariances; with
+  /// kNormals the cloud's normals are computed whatever settings.cloud.normals says).
   PointCloud make_cloud(const Frame& f) const {
-    PointCloud c = cloud_from_depth(f, settings.cloud);
+    CloudSettings cs = settings.cloud;
+    if (settings.covariance_source == CovarianceSource::kNormals) cs.normals = true;
+    PointCloud c = cloud_from_depth(f, cs);
     prepare(c);
     return c;
   }
-  /// Adds the plane-to-plane covariances to a cloud that lacks them.
+  /// Adds the plane-to-plane covariances to a cloud that lacks them: from its normals
+  /// (kNormals, where it has them), else from its k nearest neighbours.
   void prepare(PointCloud& c) const {
-    if (!c.has_covariances())
+    if (c.has_covariances()) return;
+    if (settings.covariance_source == CovarianceSource::kNormals && c.has_normals())
+      covariances_from_normals(c, settings.covariance_epsilon);
+    else
       estimate_covariances<Index>(c, settings.covariance_neighbours, settings.covariance_epsilon);
   }
 

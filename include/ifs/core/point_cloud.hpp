@@ -377,8 +377,27 @@ void estimate_normals_knn(PointCloud& cloud, int k = 20, const Eigen::Vector3d& 
   }
 }
 
-/// GICP's plane-to-plane covariances (Segal et al. 2009, Sec. III.B): the covariance of each
-/// point's k nearest neighbours, its eigenvalues replaced by (eps, 1, 1), the eps along the
+/// GICP's plane-to-plane covariances (Segal et al. 2009, Sec. III.B) from the cloud's normals:
+/// C = R diag(eps, 1, 1) R^T with R's first column the unit normal n, i.e.
+/// C = I - (1 - eps) n n^T: variance eps (dimensionless, against 1 in the plane) along the
+/// normal. No neighbour search: for clouds from cloud_from_depth, whose normals come from the
+/// organised image (a point without a valid normal is not in the cloud). Needs has_normals(); a
+/// cloud without normals is left unchanged. A normal that is not a finite non-zero vector gives
+/// the isotropic identity (point-to-point behaviour). Segal et al. use eps = 1e-3.
+inline void covariances_from_normals(PointCloud& cloud, double eps = 1e-3) {
+  if (!cloud.has_normals()) return;
+  cloud.covariances.assign(cloud.size(), Eigen::Matrix3d::Identity());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d& m = cloud.normals[i];
+    const double len = m.norm();
+    if (!(len > 1e-12) || !std::isfinite(len)) continue;
+    const Eigen::Vector3d n = m / len;
+    cloud.covariances[i].noalias() -= (1.0 - eps) * n * n.transpose();
+  }
+}
+
+/// GICP's plane-to-plane covariances (Segal et al. 2009, Sec. III.B) from the neighbourhood,
+/// for clouds without normals: the covariance of each point's k nearest neighbours, its eigenvalues replaced by (eps, 1, 1), the eps along the
 /// smallest-variance direction (the surface normal). A point with fewer than three neighbours,
 /// or whose neighbours lie on a line, gets the isotropic identity (point-to-point behaviour).
 /// `Index`: the NeighbourIndex that finds the neighbours (icp.hpp).
