@@ -64,8 +64,14 @@ struct RunRow {
   double wall_s = 0, cpu_s = 0, peak_rss_mb = 0;
   std::optional<double> rpe_m_per_s, rpe_deg_per_s;
   std::optional<double> coverage;  ///< ground-truth path of the longest segment / of the whole run
+  std::optional<double> consistent;  ///< the same for the longest consistent stretch (kConsistentStep*)
   fs::path dir;
 };
+
+// A step between successive keyframes that is off the ground truth's by more than this breaks the
+// model as visibly as a tracking break does (a texture matched one period off: 0.6-3 m).
+constexpr double kConsistentStepM = 0.25;
+constexpr double kConsistentStepDeg = 5.0;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -313,13 +319,13 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
        }())
     << ").</p>\n";
   h << "<h2>Results (Table I)</h2>\n<table id=\"results\"><tr><th>input</th><th>method</th><th>ATE RMSE [m]</th>"
-       "<th>RPE [m/s]</th><th>RPE [deg/s]</th><th>coverage</th><th>frames</th><th>keyframes</th><th>segments</th><th>longest segment</th>"
+       "<th>RPE [m/s]</th><th>RPE [deg/s]</th><th>coverage</th><th>consistent</th><th>frames</th><th>keyframes</th><th>segments</th><th>longest segment</th>"
        "<th>wall [s]</th><th>CPU [s]</th><th>CPU load</th><th>peak RSS [MB]</th><th>status</th></tr>\n";
   for (const auto& r : rows) {
     h << "<tr><td class=\"l\">" << html_escape(r.input_name) << "</td><td class=\"l\">" << html_escape(r.method) << "</td>";
     h << "<td>" << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << "</td><td>" << fmt(r.rpe_m_per_s.value_or(NAN), 4)
       << "</td><td>" << fmt(r.rpe_deg_per_s.value_or(NAN), 2) << "</td><td>" << fmt(100 * r.coverage.value_or(NAN), 1)
-      << "%</td><td>" << fmt(jnum(r.run, {"counts", "frames"}), 0)
+      << "%</td><td>" << fmt(100 * r.consistent.value_or(NAN), 1) << "%</td><td>" << fmt(jnum(r.run, {"counts", "frames"}), 0)
       << "</td><td>" << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << "</td><td>"
       << fmt(jnum(r.run, {"counts", "segments"}), 0) << "</td><td>"
       << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "%</td><td>" << fmt(r.wall_s, 2) << "</td><td>"
@@ -327,7 +333,11 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
       << fmt(r.peak_rss_mb, 0) << "</td><td class=\"l" << (r.ok ? "" : " err") << "\">"
       << (r.ok ? "ok" : html_escape(r.error)) << "</td></tr>\n";
   }
-  h << "</table>\n<h2>Process times (Table 2)</h2>\n<table id=\"times\"><tr><th>input</th><th>method</th>"
+  h << "</table>\n<p>coverage: the share of the ground-truth path that the longest segment spans; consistent: that "
+       "of the longest stretch of keyframes whose every step agrees with the ground truth's within "
+    << kConsistentStepM << " m and " << kConsistentStepDeg << " deg (a wrong registration inside a segment ends it "
+       "as a break does).</p>\n";
+  h << "<h2>Process times (Table 2)</h2>\n<table id=\"times\"><tr><th>input</th><th>method</th>"
        "<th>total [s]</th><th>decode</th><th>features</th><th>matching</th><th>RANSAC</th><th>selection</th><th>fps</th></tr>\n";
   for (const auto& r : rows) {
     if (!r.ok) continue;
@@ -436,6 +446,35 @@ std::optional<double> coverage_of(const RunRow& r, const Trajectory& gt) {
   return std::min(1.0, best / total);
 }
 
+// The fraction of the ground-truth path (over the frames the run read) that its longest
+// consistent stretch spans (longest_consistent_stretch over the keyframes).
+std::optional<double> consistent_coverage_of(const RunRow& r, const Trajectory& gt) {
+  const auto frames = read_csv(r.dir / "frames.csv");
+  if (frames.size() < 2) return std::nullopt;
+  const Trajectory est = read_tum((r.dir / "trajectory.tum").string());
+  std::map<long long, int> segment_at;  // keyframe timestamp [us] -> segment
+  std::ifstream kf(r.dir / "keyframes.txt");
+  std::string line;
+  while (std::getline(kf, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    long long frame = 0;
+    double t = 0.0;
+    int segment = 0;
+    if (in >> frame >> t >> segment) segment_at[std::llround(t * 1e6)] = segment;
+  }
+  std::vector<int> segment_of;
+  for (const auto& p : est) {
+    const auto it = segment_at.find(std::llround(p.timestamp_s * 1e6));
+    if (it == segment_at.end()) return std::nullopt;  // keyframes.txt and trajectory.tum disagree
+    segment_of.push_back(it->second);
+  }
+  const ConsistentStretch c = longest_consistent_stretch(gt, est, segment_of, kConsistentStepM, kConsistentStepDeg);
+  const double total = gt_path_between(gt, std::stod(frames.front()[1]), std::stod(frames.back()[1]));
+  if (!(total > 0.0)) return std::nullopt;
+  return c.keyframes < 2 ? 0.0 : std::min(1.0, gt_path_between(gt, c.first_s, c.last_s) / total);
+}
+
 void run_compare(const CompareArgs& a) {
   if (a.inputs.empty()) throw InvalidArgument("ifs compare needs at least one INPUT");
   const std::vector<Method> methods = methods_of(a);
@@ -491,7 +530,14 @@ void run_compare(const CompareArgs& a) {
           // too few keyframes a second apart: no RPE
         }
       }
-      if (r.ok && gts[in]) r.coverage = coverage_of(r, *gts[in]);
+      if (r.ok && gts[in]) {
+        r.coverage = coverage_of(r, *gts[in]);
+        try {
+          r.consistent = consistent_coverage_of(r, *gts[in]);
+        } catch (const std::exception&) {
+          // an unreadable trajectory: no figure
+        }
+      }
       rows.push_back(std::move(r));
       progress.update(++done);
     }
@@ -501,12 +547,13 @@ void run_compare(const CompareArgs& a) {
   // Tables: CSV, JSON, Markdown.
   json all = json::array();
   std::ofstream csv(dir / "results.csv");
-  csv << "input,method,status,ate_rmse_m,rpe_m_per_s,rpe_deg_per_s,coverage,frames,keyframes,segments,breaks,"
+  csv << "input,method,status,ate_rmse_m,rpe_m_per_s,rpe_deg_per_s,coverage,consistent_coverage,frames,keyframes,segments,breaks,"
          "longest_segment_fraction,wall_s,cpu_s,cpu_load_pct,peak_rss_mb,decode_s,features_s,matching_s,ransac_s,"
          "selection_s,error\n";
   std::ofstream md(dir / "results.md");
-  md << "| input | method | ATE RMSE [m] | RPE [m/s] | coverage | frames | keyframes | segments | longest segment | "
-        "wall [s] | CPU [s] | CPU load | peak RSS [MB] | status |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| input | method | ATE RMSE [m] | RPE [m/s] | coverage | consistent | frames | keyframes | segments | "
+        "longest segment | wall [s] | CPU [s] | CPU load | peak RSS [MB] | status |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const double load = r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN;
     json j = {{"input", r.input},   {"method", r.method},           {"ok", r.ok},
@@ -516,6 +563,7 @@ void run_compare(const CompareArgs& a) {
     j["rpe_m_per_s"] = r.rpe_m_per_s ? json(*r.rpe_m_per_s) : json(nullptr);
     j["rpe_deg_per_s"] = r.rpe_deg_per_s ? json(*r.rpe_deg_per_s) : json(nullptr);
     j["coverage"] = r.coverage ? json(*r.coverage) : json(nullptr);
+    j["consistent_coverage"] = r.consistent ? json(*r.consistent) : json(nullptr);
     if (r.ok) {
       j["counts"] = r.run["counts"];
       j["times"] = r.run["times"];
@@ -528,6 +576,7 @@ void run_compare(const CompareArgs& a) {
     csv << r.input_name << ',' << r.method << ',' << (r.ok ? "ok" : "failed") << ','
         << fmt(jnum(r.run, {"ate", "rmse_m"}), 6) << ',' << fmt(r.rpe_m_per_s.value_or(NAN), 6) << ','
         << fmt(r.rpe_deg_per_s.value_or(NAN), 4) << ',' << fmt(r.coverage.value_or(NAN), 4) << ','
+        << fmt(r.consistent.value_or(NAN), 4) << ','
         << fmt(jnum(r.run, {"counts", "frames"}), 0) << ','
         << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << ',' << fmt(jnum(r.run, {"counts", "segments"}), 0) << ','
         << fmt(jnum(r.run, {"counts", "tracking_breaks"}), 0) << ',' << fmt(jnum(r.run, {"longest_segment_fraction"}), 4)
@@ -537,6 +586,7 @@ void run_compare(const CompareArgs& a) {
     csv << ',' << err << '\n';
     md << "| " << r.input_name << " | " << r.method << " | " << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << " | "
        << fmt(r.rpe_m_per_s.value_or(NAN), 4) << " | " << fmt(100 * r.coverage.value_or(NAN), 1) << "% | "
+       << fmt(100 * r.consistent.value_or(NAN), 1) << "% | "
        << fmt(jnum(r.run, {"counts", "frames"}), 0) << " | "
        << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << " | " << fmt(jnum(r.run, {"counts", "segments"}), 0) << " | "
        << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "% | " << fmt(r.wall_s, 2) << " | "

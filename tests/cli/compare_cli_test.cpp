@@ -125,6 +125,9 @@ TEST(DemoCli, GeneratesAHallwayTrialRunsTheSelectorsAndWritesTheReport) {
   ASSERT_EQ(j.size(), 2u);
   EXPECT_TRUE(j[0]["ok"]) << j[0]["error"];
   EXPECT_TRUE(j[0]["coverage"].is_number());
+  ASSERT_TRUE(j[0]["consistent_coverage"].is_number());
+  EXPECT_GE(j[0]["consistent_coverage"].get<double>(), 0.0);
+  EXPECT_LE(j[0]["consistent_coverage"].get<double>(), j[0]["coverage"].get<double>() + 1e-9);
 }
 
 }  // namespace

@@ -540,4 +540,53 @@ TEST(RedwoodLog, ReadsOpen3dTestData) {
   EXPECT_NEAR(t[0].T_world_camera.translation().z(), 2.12648, 1e-5);
 }
 
+// An estimate equal to the ground truth up to a rigid offset is one consistent stretch; a
+// wrong step (one 3 m jump, as a repetitive texture matched one period off gives) splits it,
+// and so does a segment change; the longer part in time is the answer.
+TEST(ConsistentStretch, AWrongStepOrASegmentChangeEndsIt) {
+  const Trajectory gt = helix(100);  // 0 .. 3.3 s
+  const Trajectory same = transformed(gt, pose({1, 2, 3}, rot(0.4, {1, 0, 0})));
+  std::vector<int> seg(same.size(), 0);
+  auto whole = ifs::longest_consistent_stretch(gt, same, seg, 0.01, 0.5);
+  EXPECT_EQ(whole.keyframes, 100u);
+  EXPECT_DOUBLE_EQ(whole.first_s, 0.0);
+  EXPECT_DOUBLE_EQ(whole.last_s, 99 / 30.0);
+
+  // Keyframe 30 on: everything 3 m further along x (one wrong step between 29 and 30).
+  Trajectory jumped;
+  for (std::size_t k = 0; k < same.size(); ++k) {
+    Pose P = same[k].T_world_camera;
+    if (k >= 30) P.translation().x() += 3.0;
+    jumped.push_back(same[k].timestamp_s, P);
+  }
+  const auto split = ifs::longest_consistent_stretch(gt, jumped, seg, 0.01, 0.5);
+  EXPECT_EQ(split.keyframes, 70u);
+  EXPECT_DOUBLE_EQ(split.first_s, 1.0);
+  // Tolerances above the jump keep it whole.
+  EXPECT_EQ(ifs::longest_consistent_stretch(gt, jumped, seg, 3.5, 0.5).keyframes, 100u);
+
+  // A segment change at keyframe 80: the stretch 0..79 (no wrong step) wins.
+  for (std::size_t k = 80; k < seg.size(); ++k) seg[k] = 1;
+  const auto segs = ifs::longest_consistent_stretch(gt, same, seg, 0.01, 0.5);
+  EXPECT_EQ(segs.keyframes, 80u);
+  EXPECT_DOUBLE_EQ(segs.last_s, 79 / 30.0);
+
+  // A rotation error of 1 deg in one step ends a stretch at a 0.5-deg bound, not at 2 deg.
+  Trajectory turned;
+  for (std::size_t k = 0; k < same.size(); ++k) {
+    Pose P = same[k].T_world_camera;
+    if (k >= 60) P = P * pose(Eigen::Vector3d::Zero(), rot(1.0 * M_PI / 180.0, {0, 0, 1}));
+    turned.push_back(same[k].timestamp_s, P);
+  }
+  std::vector<int> one(same.size(), 0);
+  EXPECT_EQ(ifs::longest_consistent_stretch(gt, turned, one, 0.01, 0.5).keyframes, 60u);
+  EXPECT_EQ(ifs::longest_consistent_stretch(gt, turned, one, 0.01, 2.0).keyframes, 100u);
+
+  // No association at all: nothing; a size mismatch is a bad argument.
+  Trajectory later;
+  for (const auto& p : same) later.push_back(p.timestamp_s + 100.0, p.T_world_camera);
+  EXPECT_EQ(ifs::longest_consistent_stretch(gt, later, one, 0.01, 0.5).keyframes, 0u);
+  EXPECT_THROW(ifs::longest_consistent_stretch(gt, same, std::vector<int>(3, 0), 0.01, 0.5), ifs::InvalidArgument);
+}
+
 }  // namespace

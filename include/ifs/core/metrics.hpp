@@ -42,6 +42,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -347,6 +348,47 @@ inline WaypointResult waypoint_error(const std::vector<Waypoint>& waypoints, con
   }
   r.translation = error_stats(r.errors_m);
   return r;
+}
+
+/// The longest stretch of an estimate that is one consistent model: consecutive keyframes of
+/// one segment whose every step (the relative pose between successive keyframes) agrees with
+/// the ground truth's step within `max_step_m` and `max_step_deg`. A wrong registration inside
+/// a segment (a repetitive texture matched one period off) ends a stretch as a tracking break
+/// does. `segment_of[i]` is the segment of est[i]; poses are associated with the ground truth
+/// as TUM does (within max_diff_s); a keyframe without a ground-truth pose ends a stretch.
+struct ConsistentStretch {
+  double first_s = 0.0, last_s = 0.0;  ///< timestamps of its first and last keyframe
+  std::size_t keyframes = 0;           ///< 0: not even one keyframe associates
+};
+
+inline ConsistentStretch longest_consistent_stretch(const Trajectory& gt, const Trajectory& est,
+                                                    const std::vector<int>& segment_of, double max_step_m,
+                                                    double max_step_deg, double max_diff_s = 0.02) {
+  if (segment_of.size() != est.size()) throw InvalidArgument("longest_consistent_stretch: one segment per pose");
+  std::vector<std::optional<std::size_t>> gt_of(est.size());
+  for (const auto& [g, e] : associate_tum(gt, est, max_diff_s)) gt_of[e] = g;
+  ConsistentStretch best, cur;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    bool continues = false;
+    if (i > 0 && cur.keyframes > 0 && gt_of[i] && segment_of[i] == segment_of[i - 1]) {
+      const Pose step_est = est[i - 1].T_world_camera.inverse() * est[i].T_world_camera;
+      const Pose step_gt = gt[*gt_of[i - 1]].T_world_camera.inverse() * gt[*gt_of[i]].T_world_camera;
+      const Pose E = step_gt.inverse() * step_est;
+      continues = E.translation().norm() <= max_step_m &&
+                  rotation_angle_rad(E.linear()) * detail::kDegPerRad <= max_step_deg;
+    }
+    if (continues) {
+      cur.last_s = est[i].timestamp_s;
+      ++cur.keyframes;
+    } else if (gt_of[i]) {
+      cur = {est[i].timestamp_s, est[i].timestamp_s, 1};
+    } else {
+      cur = {};
+    }
+    if (cur.keyframes > 0 && (best.keyframes == 0 || cur.last_s - cur.first_s > best.last_s - best.first_s))
+      best = cur;  // the longest in time
+  }
+  return best;
 }
 
 }  // namespace ifs
