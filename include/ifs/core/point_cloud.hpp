@@ -347,6 +347,21 @@ inline PointCloud cloud_from_depth(const Frame& f, const CloudSettings& s = {}) 
   return cloud;
 }
 
+namespace detail {
+/// Scatter matrix sum (p - mean)(p - mean)^T of the points `nb` indexes (not empty).
+inline Eigen::Matrix3d scatter(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& nb) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int j : nb) mean += points[std::size_t(j)];
+  mean /= double(nb.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int j : nb) {
+    const Eigen::Vector3d dj = points[std::size_t(j)] - mean;
+    C += dj * dj.transpose();
+  }
+  return C;
+}
+}  // namespace detail
+
 /// Normals from the k nearest neighbours (PCA), facing `viewpoint` (the camera centre by
 /// default); for clouds that do not come from a depth image. A point with fewer than three
 /// neighbours or no plane gets the normal facing the viewpoint. `Index`: the NeighbourIndex
@@ -359,14 +374,7 @@ void estimate_normals_knn(PointCloud& cloud, int k = 20, const Eigen::Vector3d& 
   tree.build(cloud.points);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::vector<int> nb = tree.knn(cloud.points[i], std::max(3, k));
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int j : nb) mean += cloud.points[std::size_t(j)];
-    mean /= double(nb.size());
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    for (int j : nb) {
-      const Eigen::Vector3d dj = cloud.points[std::size_t(j)] - mean;
-      C += dj * dj.transpose();
-    }
+    const Eigen::Matrix3d C = detail::scatter(cloud.points, nb);
     Eigen::Vector3d n = (viewpoint - cloud.points[i]).normalized();
     if (nb.size() >= 3) {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
@@ -411,14 +419,7 @@ void estimate_covariances(PointCloud& cloud, int k = 20, double eps = 1e-3) {
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::vector<int> nb = tree.knn(cloud.points[i], std::max(3, k));
     if (nb.size() < 3) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int j : nb) mean += cloud.points[std::size_t(j)];
-    mean /= double(nb.size());
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    for (int j : nb) {
-      const Eigen::Vector3d dj = cloud.points[std::size_t(j)] - mean;
-      C += dj * dj.transpose();
-    }
+    const Eigen::Matrix3d C = detail::scatter(cloud.points, nb);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
     if (!(es.eigenvalues()(1) > 1e-12)) continue;
     const Eigen::Matrix3d& V = es.eigenvectors();
