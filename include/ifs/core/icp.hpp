@@ -354,17 +354,54 @@ RigidResult run_icp(const PointCloud& origin, const Index& tree, const PointClou
   return r;
 }
 
+/// The registration entry points the three ICP estimators share (CRTP). `Derived` provides
+/// make_cloud(frame), solve(origin, tree, candidate, init) and, where it adds to clouds that
+/// lack something (GICP's covariances), completed(cloud): a completed copy or nullopt.
+template <class Derived, class Index>
+class IcpEntryPoints {
+ public:
+  using NeighbourIndex = Index;
+  using Prepared = BasicPreparedCloud<Index>;
+
+  /// The frame's cloud with its index, for register_prepared.
+  Prepared make_prepared(const Frame& f) const { return Prepared(self().make_cloud(f)); }
+
+  RigidResult register_prepared(const Prepared& origin, const PointCloud& candidate,
+                                const Pose& initial_T_origin_candidate = Pose::Identity()) const {
+    return self().solve(origin.cloud(), origin.tree(), candidate, initial_T_origin_candidate);
+  }
+  /// Builds the origin's index here (completing a copy of the origin first where the estimator
+  /// needs that); pass prepared clouds to register many candidates to one origin.
+  RigidResult register_clouds(const PointCloud& origin, const PointCloud& candidate,
+                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
+    const std::optional<PointCloud> copy = self().completed(origin);
+    const PointCloud& o = copy ? *copy : origin;
+    Index tree;
+    tree.build(o.points);
+    return self().solve(o, tree, candidate, initial_T_origin_candidate);
+  }
+  RigidResult register_frames(const Frame& origin, const Frame& candidate,
+                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
+    return register_clouds(self().make_cloud(origin), self().make_cloud(candidate), initial_T_origin_candidate);
+  }
+
+ protected:
+  /// Nothing to complete by default.
+  std::optional<PointCloud> completed(const PointCloud&) const { return std::nullopt; }
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
 }  // namespace detail
 
 /// ICP point-to-point: each iteration the weighted closed-form SVD fit (fit_rigid) of the
 /// candidate's points to their nearest origin points. Needs points only.
 template <class Index = KdTree3>
-class BasicIcpPointToPoint {
+class BasicIcpPointToPoint : public detail::IcpEntryPoints<BasicIcpPointToPoint<Index>, Index> {
  public:
   IcpPointToPointSettings settings;
 
-  using NeighbourIndex = Index;
-  using Prepared = BasicPreparedCloud<Index>;
 
   BasicIcpPointToPoint() = default;
   explicit BasicIcpPointToPoint(IcpPointToPointSettings s) : settings(std::move(s)) {}
@@ -374,26 +411,10 @@ class BasicIcpPointToPoint {
   /// The frame's cloud with what this estimator needs (points).
   PointCloud make_cloud(const Frame& f) const { return cloud_from_depth(f, settings.cloud); }
 
-  /// The frame's cloud with its index, for register_prepared.
-  Prepared make_prepared(const Frame& f) const { return Prepared(make_cloud(f)); }
-
-  RigidResult register_prepared(const Prepared& origin, const PointCloud& candidate,
-                                const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    return run(origin.cloud(), origin.tree(), candidate, initial_T_origin_candidate);
-  }
-  RigidResult register_clouds(const PointCloud& origin, const PointCloud& candidate,
-                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    Index tree;
-    tree.build(origin.points);
-    return run(origin, tree, candidate, initial_T_origin_candidate);
-  }
-  RigidResult register_frames(const Frame& origin, const Frame& candidate,
-                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    return register_clouds(make_cloud(origin), make_cloud(candidate), initial_T_origin_candidate);
-  }
-
  private:
-  RigidResult run(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
+  friend class detail::IcpEntryPoints<BasicIcpPointToPoint<Index>, Index>;
+
+  RigidResult solve(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
     Correspondences c;
     std::vector<double> w;
     auto step = [&](const std::vector<detail::IcpPair>& pairs, const Pose&) -> std::optional<Pose> {
@@ -414,12 +435,10 @@ class BasicIcpPointToPoint {
 /// ICP point-to-plane: minimises sum w (n_origin . (T p_candidate - q_origin))^2 by a
 /// linearised (small-angle) 6x6 Gauss-Newton step per iteration. Needs normals on the origin.
 template <class Index = KdTree3>
-class BasicIcpPointToPlane {
+class BasicIcpPointToPlane : public detail::IcpEntryPoints<BasicIcpPointToPlane<Index>, Index> {
  public:
   IcpPointToPlaneSettings settings;
 
-  using NeighbourIndex = Index;
-  using Prepared = BasicPreparedCloud<Index>;
 
   BasicIcpPointToPlane() = default;
   explicit BasicIcpPointToPlane(IcpPointToPlaneSettings s) : settings(std::move(s)) {}
@@ -433,26 +452,10 @@ class BasicIcpPointToPlane {
     return cloud_from_depth(f, cs);
   }
 
-  /// The frame's cloud with its index, for register_prepared.
-  Prepared make_prepared(const Frame& f) const { return Prepared(make_cloud(f)); }
-
-  RigidResult register_prepared(const Prepared& origin, const PointCloud& candidate,
-                                const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    return run(origin.cloud(), origin.tree(), candidate, initial_T_origin_candidate);
-  }
-  RigidResult register_clouds(const PointCloud& origin, const PointCloud& candidate,
-                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    Index tree;
-    tree.build(origin.points);
-    return run(origin, tree, candidate, initial_T_origin_candidate);
-  }
-  RigidResult register_frames(const Frame& origin, const Frame& candidate,
-                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    return register_clouds(make_cloud(origin), make_cloud(candidate), initial_T_origin_candidate);
-  }
-
  private:
-  RigidResult run(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
+  friend class detail::IcpEntryPoints<BasicIcpPointToPlane<Index>, Index>;
+
+  RigidResult solve(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
     if (!origin.empty() && !origin.has_normals()) {
       RigidResult r;
       r.T_origin_candidate = init;
@@ -486,12 +489,10 @@ class BasicIcpPointToPlane {
 /// iteration). Needs covariances on both clouds (make_cloud and prepare add them: from the
 /// normals by default, settings.covariance_source).
 template <class Index = KdTree3>
-class BasicGeneralizedIcp {
+class BasicGeneralizedIcp : public detail::IcpEntryPoints<BasicGeneralizedIcp<Index>, Index> {
  public:
   GeneralizedIcpSettings settings;
 
-  using NeighbourIndex = Index;
-  using Prepared = BasicPreparedCloud<Index>;
 
   BasicGeneralizedIcp() = default;
   explicit BasicGeneralizedIcp(GeneralizedIcpSettings s) : settings(std::move(s)) {}
@@ -517,35 +518,18 @@ class BasicGeneralizedIcp {
       estimate_covariances<Index>(c, settings.covariance_neighbours, settings.covariance_epsilon);
   }
 
-  /// The frame's cloud with its index, for register_prepared.
-  Prepared make_prepared(const Frame& f) const { return Prepared(make_cloud(f)); }
-
-  RigidResult register_prepared(const Prepared& origin, const PointCloud& candidate,
-                                const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    return with_covariances(origin.cloud(), origin.tree(), candidate, initial_T_origin_candidate);
-  }
-  /// Clouds without covariances get them here (a copy); pass prepared clouds to avoid that.
-  RigidResult register_clouds(const PointCloud& origin, const PointCloud& candidate,
-                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    if (!origin.empty() && !origin.has_covariances()) {
-      PointCloud o = origin;
-      prepare(o);
-      Index tree;
-      tree.build(o.points);
-      return with_covariances(o, tree, candidate, initial_T_origin_candidate);
-    }
-    Index tree;
-    tree.build(origin.points);
-    return with_covariances(origin, tree, candidate, initial_T_origin_candidate);
-  }
-  RigidResult register_frames(const Frame& origin, const Frame& candidate,
-                              const Pose& initial_T_origin_candidate = Pose::Identity()) const {
-    return register_clouds(make_cloud(origin), make_cloud(candidate), initial_T_origin_candidate);
-  }
-
  private:
-  RigidResult with_covariances(const PointCloud& origin, const Index& tree, const PointCloud& cand,
-                               const Pose& init) const {
+  friend class detail::IcpEntryPoints<BasicGeneralizedIcp<Index>, Index>;
+
+  // Clouds without covariances get them here (a copy); pass prepared clouds to avoid that.
+  std::optional<PointCloud> completed(const PointCloud& origin) const {
+    if (origin.empty() || origin.has_covariances()) return std::nullopt;
+    PointCloud o = origin;
+    prepare(o);
+    return o;
+  }
+
+  RigidResult solve(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& init) const {
     if (!cand.empty() && !cand.has_covariances()) {
       PointCloud c = cand;
       prepare(c);
