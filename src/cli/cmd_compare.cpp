@@ -427,31 +427,41 @@ double gt_path_between(const Trajectory& gt, double t0, double t1) {
   return len;
 }
 
+// The frames the run read (its frames.csv): frame index -> timestamp, and the ground-truth path
+// between the first and the last of them, the denominator of the coverages.
+struct RunSpan {
+  std::map<std::size_t, double> t_of;
+  double gt_path_m = 0.0;
+};
+
+RunSpan run_span(const RunRow& r, const Trajectory& gt) {
+  RunSpan span;
+  for (const auto& f : read_csv(r.dir / "frames.csv"))
+    if (f.size() >= 2) span.t_of[std::stoul(f[0])] = std::stod(f[1]);
+  if (span.t_of.size() >= 2)
+    span.gt_path_m = gt_path_between(gt, span.t_of.begin()->second, span.t_of.rbegin()->second);
+  return span;
+}
+
 // The fraction of the ground-truth path (over the frames the run read) that its longest
 // segment spans: how much of the route one consistent model covers.
-std::optional<double> coverage_of(const RunRow& r, const Trajectory& gt) {
-  const auto frames = read_csv(r.dir / "frames.csv");
-  if (frames.size() < 2 || !r.run.contains("segments")) return std::nullopt;
-  std::map<std::size_t, double> t_of;
-  for (const auto& f : frames)
-    if (f.size() >= 2) t_of[std::stoul(f[0])] = std::stod(f[1]);
+std::optional<double> coverage_of(const RunRow& r, const RunSpan& span, const Trajectory& gt) {
+  if (span.t_of.size() < 2 || !r.run.contains("segments") || !(span.gt_path_m > 0.0)) return std::nullopt;
+  const auto& t_of = span.t_of;
   double best = 0.0;
   for (const auto& seg : r.run["segments"]) {
     const auto a = t_of.find(seg.value("first_frame", std::size_t(0))), b = t_of.find(seg.value("last_frame", std::size_t(0)));
     if (a == t_of.end() || b == t_of.end()) continue;
     best = std::max(best, gt_path_between(gt, a->second, b->second));
   }
-  const double total = gt_path_between(gt, t_of.begin()->second, t_of.rbegin()->second);
-  if (!(total > 0.0)) return std::nullopt;
-  return std::min(1.0, best / total);
+  return std::min(1.0, best / span.gt_path_m);
 }
 
 // The fraction of the ground-truth path (over the frames the run read) that its longest
 // consistent stretch spans (longest_consistent_stretch over the keyframes).
-std::optional<double> consistent_coverage_of(const RunRow& r, const Trajectory& gt) {
-  const auto frames = read_csv(r.dir / "frames.csv");
-  if (frames.size() < 2) return std::nullopt;
-  const Trajectory est = read_tum((r.dir / "trajectory.tum").string());
+std::optional<double> consistent_coverage_of(const RunRow& r, const RunSpan& span, const Trajectory& gt,
+                                             const Trajectory& est) {
+  if (span.t_of.size() < 2 || !(span.gt_path_m > 0.0)) return std::nullopt;
   std::map<long long, int> segment_at;  // keyframe timestamp [us] -> segment
   std::ifstream kf(r.dir / "keyframes.txt");
   std::string line;
@@ -470,9 +480,7 @@ std::optional<double> consistent_coverage_of(const RunRow& r, const Trajectory& 
     segment_of.push_back(it->second);
   }
   const ConsistentStretch c = longest_consistent_stretch(gt, est, segment_of, kConsistentStepM, kConsistentStepDeg);
-  const double total = gt_path_between(gt, std::stod(frames.front()[1]), std::stod(frames.back()[1]));
-  if (!(total > 0.0)) return std::nullopt;
-  return c.keyframes < 2 ? 0.0 : std::min(1.0, gt_path_between(gt, c.first_s, c.last_s) / total);
+  return c.keyframes < 2 ? 0.0 : std::min(1.0, gt_path_between(gt, c.first_s, c.last_s) / span.gt_path_m);
 }
 
 void run_compare(const CompareArgs& a) {
@@ -519,23 +527,27 @@ void run_compare(const CompareArgs& a) {
         }
       }
       if (r.ok && gts[in]) {
+        const Trajectory& gt = *gts[in];
+        const RunSpan span = run_span(r, gt);
+        r.coverage = coverage_of(r, span, gt);
+        std::optional<Trajectory> est;
         try {
-          RpeOptions o;
-          o.delta = 1.0;
-          o.unit = DeltaUnit::kSeconds;
-          const RpeResult rpe = relative_pose_error(*gts[in], read_tum((r.dir / "trajectory.tum").string()), o);
-          r.rpe_m_per_s = rpe.translation.rmse;
-          r.rpe_deg_per_s = rpe.rotation_deg.rmse;
+          est = read_tum((r.dir / "trajectory.tum").string());
         } catch (const std::exception&) {
-          // too few keyframes a second apart: no RPE
+          // an unreadable trajectory: no RPE, no consistent coverage
         }
-      }
-      if (r.ok && gts[in]) {
-        r.coverage = coverage_of(r, *gts[in]);
-        try {
-          r.consistent = consistent_coverage_of(r, *gts[in]);
-        } catch (const std::exception&) {
-          // an unreadable trajectory: no figure
+        if (est) {
+          try {
+            RpeOptions o;
+            o.delta = 1.0;
+            o.unit = DeltaUnit::kSeconds;
+            const RpeResult rpe = relative_pose_error(gt, *est, o);
+            r.rpe_m_per_s = rpe.translation.rmse;
+            r.rpe_deg_per_s = rpe.rotation_deg.rmse;
+          } catch (const std::exception&) {
+            // too few keyframes a second apart: no RPE
+          }
+          r.consistent = consistent_coverage_of(r, span, gt, *est);
         }
       }
       rows.push_back(std::move(r));
