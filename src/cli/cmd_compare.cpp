@@ -256,12 +256,28 @@ std::string ifs_figures(const RunRow& r) {
   for (std::size_t i = 0; i < windows.size() && picks.size() < 3; ++i)
     if (windows[i].size() >= 6 && windows[i][3] == "furthest-maximum" && (picks.empty() || i >= picks.back() + windows.size() / 4))
       picks.push_back(i);
+  // Verification: candidates no witness confirmed (the `checks` column: frame@witness:m:deg:
+  // agreed|rejected, or frame:unregistered). Show one window where that happened too.
+  auto passed_over = [&](const std::vector<std::string>& w) {
+    std::vector<std::string> out;
+    if (w.size() < 7) return out;
+    std::stringstream cs(w[6]);
+    for (std::string x; std::getline(cs, x, ';');)
+      if (x.find("agreed") == std::string::npos) out.push_back(x.substr(0, x.find_first_of("@:")));
+    return out;
+  };
+  bool shows_rejection = false;
+  for (std::size_t wi : picks) shows_rejection = shows_rejection || !passed_over(windows[wi]).empty();
+  for (std::size_t i = 0; i < windows.size() && !shows_rejection; ++i)
+    if (windows[i].size() >= 7 && windows[i][3] == "furthest-maximum" && !passed_over(windows[i]).empty())
+      picks.push_back(i), shows_rejection = true;
   for (std::size_t wi : picks) {
     const auto& w = windows[wi];
-    std::vector<std::pair<double, double>> all, maxima, chosen;
+    std::vector<std::pair<double, double>> all, maxima, chosen, rejected;
     std::vector<std::string> lm;
     std::stringstream ls(w[4]);
     for (std::string x; std::getline(ls, x, ';');) lm.push_back(x);
+    const std::vector<std::string> unconfirmed = passed_over(w);
     std::stringstream hs(w[5]);
     for (std::string x; std::getline(hs, x, ';');) {
       const auto c = x.find(':');
@@ -269,22 +285,24 @@ std::string ifs_figures(const RunRow& r) {
       const double v = std::max(0.0, std::stod(x.substr(c + 1)));
       const double f = std::stod(fi);
       if (fi == w[2]) chosen.emplace_back(f, v);
+      else if (std::find(unconfirmed.begin(), unconfirmed.end(), fi) != unconfirmed.end()) rejected.emplace_back(f, v);
       else if (std::find(lm.begin(), lm.end(), fi) != lm.end()) maxima.emplace_back(f, v);
       else all.emplace_back(f, v);
     }
     SvgPlot p(520, 260, "Window of origin " + w[0] + ": inlier histogram (Fig. 4)", "frame", "inliers");
-    p.fit({all, maxima, chosen, {{std::stod(w[0]), 0.0}}});
+    p.fit({all, maxima, chosen, rejected, {{std::stod(w[0]), 0.0}}});
     double step = 1.0;
-    if (all.size() + maxima.size() + chosen.size() > 1) {
+    if (all.size() + maxima.size() + chosen.size() + rejected.size() > 1) {
       std::vector<double> xs;
-      for (const auto* s : {&all, &maxima, &chosen})
+      for (const auto* s : {&all, &maxima, &chosen, &rejected})
         for (const auto& q : *s) xs.push_back(q.first);
       std::sort(xs.begin(), xs.end());
       step = xs[1] - xs[0];
     }
     p.bars(all, 0.8 * step, "#9ab", "inliers");
     p.bars(maxima, 0.8 * step, "#d62728", "local maxima");
-    p.bars(chosen, 0.8 * step, "#2ca02c", "chosen (furthest above threshold)");
+    if (!rejected.empty()) p.bars(rejected, 0.8 * step, "#ff7f0e", "not confirmed by a witness");
+    p.bars(chosen, 0.8 * step, "#2ca02c", "chosen (furthest above threshold, confirmed)");
     p.hline(std::stod(w[1]), "#555", "threshold " + w[1]);
     html += p.str();
   }

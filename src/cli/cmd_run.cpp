@@ -63,6 +63,7 @@ struct RunArgs {
   bool depth_weighted = false;
   double robust_scale_m = 0.0;
   std::size_t selector_stride = 5;
+  VerifySettings verify;
   std::string keyframes_file;
   double sharpness_level = 1.0;
   double voxel_m = 0.02;
@@ -114,6 +115,12 @@ std::set<std::size_t> read_keyframe_list(const std::string& path) {
 template <class S>
 S make_selector(const RunArgs&) {
   return S{};
+}
+template <>
+IfsSelector make_selector<IfsSelector>(const RunArgs& a) {
+  IfsSelector s;
+  s.verify = a.verify;
+  return s;
 }
 template <>
 StrideSelector make_selector<StrideSelector>(const RunArgs& a) {
@@ -360,7 +367,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
   }
   {
     std::ofstream out(dir / "windows.csv");
-    out << "origin,threshold,chosen,rule,local_maxima,histogram\n";
+    out << "origin,threshold,chosen,rule,local_maxima,histogram,checks\n";
     for (const auto& w : rec.windows) {
       out << w.origin_frame_index << ',' << std::fixed << std::setprecision(3) << w.selection.threshold << ','
           << (w.chosen_frame_index ? std::to_string(*w.chosen_frame_index) : "") << ','
@@ -370,6 +377,18 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
       out << ',';
       for (std::size_t i = 0; i < w.frame_indices.size(); ++i)
         out << (i ? ";" : "") << w.frame_indices[i] << ':' << w.inliers[i];
+      // IFS verification, per candidate checked: frame@witness:metres:degrees:agreed|rejected
+      // (the routes' disagreement), or frame:unregistered (to none of the witnesses tried).
+      out << ',';
+      for (std::size_t i = 0; i < w.selection.checks.size(); ++i) {
+        const auto& c = w.selection.checks[i];
+        out << (i ? ";" : "") << w.frame_indices[c.candidate];
+        if (c.registered)
+          out << '@' << w.frame_indices[c.witness] << ':' << std::setprecision(3) << c.translation_m << ':'
+              << std::setprecision(2) << c.rotation_deg << ':' << (c.agreed ? "agreed" : "rejected");
+        else
+          out << ":unregistered";
+      }
       out << '\n';
     }
   }
@@ -421,6 +440,10 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"depth_weighted", a.depth_weighted},
                      {"robust_scale_m", a.robust_scale_m},
                      {"selector_stride", a.selector_stride},
+                     {"verify", a.verify.enabled},
+                     {"verify_translation_m", a.verify.translation_m},
+                     {"verify_rotation_deg", a.verify.rotation_deg},
+                     {"verify_witnesses", a.verify.max_witnesses},
                      {"keyframes_file", a.keyframes_file},
                      {"sharpness_level", a.sharpness_level},
                      {"first", a.source.first},
@@ -546,6 +569,22 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--robust-scale", a->robust_scale_m, "Cauchy scale [m] of a reweighted refit on the inliers (0: off)")
       ->capture_default_str();
   cmd->add_option("--selector-stride", a->selector_stride, "k of --selector stride")->capture_default_str();
+  cmd->add_flag("--verify,!--no-verify", a->verify.enabled,
+               "IFS: take a candidate beyond the window's best-supported frame only when registering it to that "
+               "frame gives the same motion (one registration per check; --no-verify: the paper's rule alone)")
+      ->capture_default_str();
+  cmd->add_option("--verify-translation", a->verify.translation_m,
+                 "IFS verification: largest disagreement of the two routes [m]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--verify-rotation", a->verify.rotation_deg,
+                 "IFS verification: largest disagreement of the two routes [deg]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--verify-witnesses", a->verify.max_witnesses,
+                 "IFS verification: witness frames tried per candidate at most")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--keyframes", a->keyframes_file, "Frame indices for --selector manual, one per line");
   cmd->add_option("--sharpness-level", a->sharpness_level, "Factor on the window's mean sharpness (--selector sharpness)")
       ->capture_default_str();

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <cstdio>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -67,6 +69,67 @@ TEST(RunCli, SameInputSameOutput) {
   ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --out " + q(b)).exit_code, 0);
   EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum"));
   EXPECT_EQ(slurp(a / "windows.csv"), slurp(b / "windows.csv"));
+}
+
+// windows.csv rows as columns (the histogram and checks columns hold no commas).
+std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
+    if (!line.empty() && line.back() == ',') cols.emplace_back();
+    rows.push_back(cols);
+  }
+  return rows;
+}
+
+TEST(RunCli, VerificationChecksAreRecordedAndCanBeSwitchedOff) {
+  const std::string in = q(data("7scenes-seq")) + " --last 119 --no-map --quiet";
+  const fs::path on = scratch("run-verify-on"), strict = scratch("run-verify-strict"), off = scratch("run-verify-off");
+  ASSERT_EQ(run_ifs("run " + in + " --out " + q(on)).exit_code, 0);
+  ASSERT_EQ(run_ifs("run " + in + " --verify-translation 0 --out " + q(strict)).exit_code, 0);
+  ASSERT_EQ(run_ifs("run " + in + " --no-verify --out " + q(off)).exit_code, 0);
+  auto params = [](const fs::path& d) {
+    std::ifstream js(d / "run.json");
+    return nlohmann::json::parse(js);
+  };
+  EXPECT_EQ(params(on)["parameters"]["verify"], true);
+  EXPECT_EQ(params(off)["parameters"]["verify"], false);
+  EXPECT_EQ(params(strict)["parameters"]["verify_translation_m"], 0.0);
+  // Checks cost registrations; without verification there are none.
+  const int reg_on = params(on)["counts"]["registrations"], reg_off = params(off)["counts"]["registrations"];
+  EXPECT_GT(reg_on, reg_off);
+  std::size_t checks_on = 0, agreed_on = 0;
+  for (const auto& r : csv_rows(on / "windows.csv")) {
+    ASSERT_EQ(r.size(), 7u);
+    if (r[6].empty()) continue;
+    ++checks_on;
+    agreed_on += r[6].find("agreed") != std::string::npos;
+  }
+  EXPECT_GT(checks_on, 3u);
+  EXPECT_GT(agreed_on, 0u);  // real registrations on 7-Scenes agree through their witnesses
+  for (const auto& r : csv_rows(off / "windows.csv")) EXPECT_TRUE(r[6].empty()) << r[0];
+  // A zero tolerance confirms nothing: every window checked falls back to its best-supported
+  // frame, the one with most inliers in its histogram.
+  std::size_t strict_checked = 0;
+  for (const auto& r : csv_rows(strict / "windows.csv")) {
+    if (r[6].empty()) continue;
+    ++strict_checked;
+    EXPECT_EQ(r[6].find("agreed"), std::string::npos) << r[6];
+    int best = -1;
+    std::string best_frame;
+    std::stringstream hs(r[5]);
+    for (std::string x; std::getline(hs, x, ';');) {
+      const int n = std::stoi(x.substr(x.find(':') + 1));
+      if (n > best) best = n, best_frame = x.substr(0, x.find(':'));
+    }
+    EXPECT_EQ(r[2], best_frame) << "origin " << r[0];
+  }
+  EXPECT_GT(strict_checked, 3u);
 }
 
 TEST(RunCli, FullMatrixRegistersEveryFrameToItsPredecessorsInTheWindow) {

@@ -1,5 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include <ifs/core/selectors.hpp>
@@ -184,6 +189,140 @@ TEST(Selectors, SharpnessSkipsBlurredFrames) {
   EXPECT_DOUBLE_EQ(s.threshold, 4.0);
   EXPECT_EQ(s.chosen, std::optional<std::size_t>(2));
   EXPECT_EQ(t.registered, 1);
+}
+
+// ---- IFS verification --------------------------------------------------------------------
+
+// A window over frames that move 0.1 m along x per frame (T_0k = x 0.1 (k + 1)): registrations
+// to the origin and between frames return that truth, except where a test corrupts or drops one.
+struct MotionWindow {
+  explicit MotionWindow(std::vector<int> i) : inliers(std::move(i)) {}
+  std::vector<int> inliers;
+  std::map<std::size_t, Pose> wrong;                     // position -> wrong T_0k
+  std::set<std::pair<std::size_t, std::size_t>> no_pair;  // (a, b) that do not register
+  std::vector<std::pair<std::size_t, std::size_t>> asked;  // relate() calls, in order
+  static Pose truth(std::size_t k) { return Pose(Eigen::Translation3d(0.1 * double(k + 1), 0.0, 0.0)); }
+  Window make(bool relate = true) {
+    std::vector<WindowFrame> f;
+    for (std::size_t i = 0; i < inliers.size(); ++i) f.push_back({101 + i, 0.1 * double(i), 1.0, 500});
+    auto reg = [this](std::size_t p) {
+      const auto it = wrong.find(p);
+      return Evaluation{inliers[p] >= 12, inliers[p], it != wrong.end() ? it->second : truth(p)};
+    };
+    if (!relate) return Window(100, f, reg);
+    return Window(100, f, reg, [this](std::size_t a, std::size_t b) {
+      asked.emplace_back(a, b);
+      if (no_pair.count({a, b})) return Evaluation{};
+      return Evaluation{true, 40, truth(a).inverse() * truth(b)};
+    });
+  }
+};
+
+// Positions 2 (50 inliers, the best), 6 (30) and 9 (25) are the local maxima above the
+// threshold (23.4).
+std::vector<int> three_peaks() { return {13, 20, 50, 20, 13, 20, 30, 20, 13, 25}; }
+
+TEST(IfsVerification, ConfirmedFurthestMaximumIsThePapersChoice) {
+  MotionWindow m{three_peaks()};
+  Window w = m.make();
+  const Selection s = IfsSelector{}.select(w);
+  EXPECT_EQ(s.chosen, std::optional<std::size_t>(9));
+  EXPECT_EQ(s.rule, Selection::Rule::kFurthestMaximum);
+  ASSERT_EQ(s.checks.size(), 1u);
+  EXPECT_TRUE(s.checks[0].agreed);
+  EXPECT_EQ(s.checks[0].witness, 2u);
+  EXPECT_NEAR(s.checks[0].translation_m, 0.0, 1e-12);
+  EXPECT_EQ(m.asked, (std::vector<std::pair<std::size_t, std::size_t>>{{2, 9}}));
+}
+
+TEST(IfsVerification, PeriodShiftedCandidateIsPassedOver) {
+  MotionWindow m{three_peaks()};
+  m.wrong[9] = Pose(Eigen::Translation3d(0.1 * 10 + 0.3, 0.0, 0.0));  // one texture period (0.3 m) off
+  Window w = m.make();
+  const Selection s = IfsSelector{}.select(w);
+  EXPECT_EQ(s.chosen, std::optional<std::size_t>(6));
+  ASSERT_EQ(s.checks.size(), 2u);
+  EXPECT_EQ(s.checks[0].candidate, 9u);
+  EXPECT_FALSE(s.checks[0].agreed);
+  EXPECT_TRUE(s.checks[0].registered);
+  EXPECT_NEAR(s.checks[0].translation_m, 0.3, 1e-9);
+  EXPECT_TRUE(s.checks[1].agreed);
+  // Without verification the same window gives the wrong frame.
+  Window w2 = m.make();
+  IfsSelector plain;
+  plain.verify.enabled = false;
+  EXPECT_EQ(plain.select(w2).chosen, std::optional<std::size_t>(9));
+}
+
+TEST(IfsVerification, RotationOffByMoreThanTheToleranceIsRejected) {
+  MotionWindow m{three_peaks()};
+  m.wrong[9] = MotionWindow::truth(9) * Pose(Eigen::AngleAxisd(4.0 * 3.14159265358979 / 180.0, Eigen::Vector3d::UnitY()));
+  Window w = m.make();
+  const Selection s = IfsSelector{}.select(w);
+  EXPECT_EQ(s.chosen, std::optional<std::size_t>(6));
+  EXPECT_NEAR(s.checks[0].rotation_deg, 4.0, 1e-6);
+  IfsSelector loose;
+  loose.verify.rotation_deg = 5.0;
+  Window w2 = m.make();
+  EXPECT_EQ(loose.select(w2).chosen, std::optional<std::size_t>(9));
+}
+
+TEST(IfsVerification, UnverifiableCandidatesFallBackToTheBestSupportedFrame) {
+  MotionWindow m{three_peaks()};
+  m.no_pair = {{2, 9}, {6, 9}, {2, 6}};
+  Window w = m.make();
+  const Selection s = IfsSelector{}.select(w);
+  EXPECT_EQ(s.chosen, std::optional<std::size_t>(2));
+  ASSERT_EQ(s.checks.size(), 2u);
+  EXPECT_FALSE(s.checks[0].registered);
+  EXPECT_EQ(s.checks[0].tries, 2u);  // witnesses 2 and 6 (both above the threshold, before 9)
+  EXPECT_FALSE(s.checks[1].registered);
+  EXPECT_EQ(s.checks[1].tries, 1u);  // witness 2 only
+}
+
+TEST(IfsVerification, SecondWitnessDecidesWhenTheFirstDoesNotRegister) {
+  MotionWindow m{three_peaks()};
+  m.no_pair = {{2, 9}};
+  Window w = m.make();
+  const Selection s = IfsSelector{}.select(w);
+  EXPECT_EQ(s.chosen, std::optional<std::size_t>(9));
+  ASSERT_EQ(s.checks.size(), 1u);
+  EXPECT_EQ(s.checks[0].witness, 6u);
+  EXPECT_EQ(s.checks[0].tries, 2u);
+  IfsSelector one;
+  one.verify.max_witnesses = 1;
+  MotionWindow m2 = m;
+  Window w2 = m2.make();
+  const Selection s2 = one.select(w2);
+  EXPECT_EQ(s2.chosen, std::optional<std::size_t>(6));  // 9 unverified with one witness; 6 confirmed by 2
+}
+
+TEST(IfsVerification, WindowsThatCannotRelateKeepThePapersRule) {
+  MotionWindow m{three_peaks()};
+  m.wrong[9] = Pose(Eigen::Translation3d(5.0, 0.0, 0.0));
+  Window w = m.make(/*relate=*/false);
+  EXPECT_FALSE(w.can_relate());
+  EXPECT_THROW(w.relate(0, 1), InvalidArgument);
+  const Selection s = IfsSelector{}.select(w);
+  EXPECT_EQ(s.chosen, std::optional<std::size_t>(9));
+  EXPECT_TRUE(s.checks.empty());
+  // The best-supported frame furthest: nothing to check.
+  MotionWindow far{{13, 20, 30, 20, 13, 20, 50}};
+  Window w2 = far.make();
+  const Selection s2 = IfsSelector{}.select(w2);
+  EXPECT_EQ(s2.chosen, std::optional<std::size_t>(6));
+  EXPECT_TRUE(s2.checks.empty());
+  EXPECT_TRUE(far.asked.empty());
+}
+
+TEST(IfsVerification, RelateIsMemoisedAndChecksItsPositions) {
+  MotionWindow m{three_peaks()};
+  Window w = m.make();
+  w.relate(2, 9);
+  w.relate(2, 9);
+  EXPECT_EQ(m.asked.size(), 1u);
+  EXPECT_THROW(w.relate(2, 2), InvalidArgument);
+  EXPECT_THROW(w.relate(2, 10), InvalidArgument);
 }
 
 }  // namespace

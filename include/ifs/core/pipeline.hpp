@@ -243,24 +243,38 @@ class Pipeline {
       const auto& f = *buffer_[i].features;
       frames.push_back({buffer_[i].frame.index, buffer_[i].frame.timestamp_s, f.sharpness, f.size()});
     }
-    return Window(origin_->frame.index, std::move(frames), [this](std::size_t pos) { return register_position(pos); });
+    return Window(
+        origin_->frame.index, std::move(frames), [this](std::size_t pos) { return register_position(pos); },
+        [this](std::size_t a, std::size_t b) { return register_pair(a, b); });
   }
 
   Evaluation register_position(std::size_t pos) {
     Entry& cand = buffer_[pos];
+    cand.last_result = register_features(*origin_->features, *cand.features);
+    cand.last_eval = Evaluation{cand.last_result.valid, cand.last_result.inliers, cand.last_result.T_origin_candidate};
+    return *cand.last_eval;
+  }
+
+  // Window::relate: frame b of the window registered to frame a (a selector's check).
+  Evaluation register_pair(std::size_t a, std::size_t b) {
+    const RigidResult r = register_features(*buffer_[a].features, *buffer_[b].features);
+    return Evaluation{r.valid, r.inliers, r.T_origin_candidate};
+  }
+
+  RigidResult register_features(const FrameFeatures& origin, const FrameFeatures& cand) {
     const auto t0 = Clock::now();
-    const std::vector<Match> matches = matcher.match(*origin_->features, *cand.features);
+    const std::vector<Match> matches = matcher.match(origin, cand);
     const auto t1 = Clock::now();
-    const Correspondences c = lift_matches(*origin_->features, *cand.features, matches);
+    const Correspondences c = lift_matches(origin, cand, matches);
+    RigidResult r;
     if constexpr (has_frame_estimate<Estimator>::value)
-      cand.last_result = estimator.estimate(c, *origin_->features, *cand.features);
+      r = estimator.estimate(c, origin, cand);
     else
-      cand.last_result = estimator.estimate(c);
+      r = estimator.estimate(c);
     times_.matching_s += std::chrono::duration<double>(t1 - t0).count();
     times_.ransac_s += seconds_since(t1);
     ++times_.registrations;
-    cand.last_eval = Evaluation{cand.last_result.valid, cand.last_result.inliers};
-    return *cand.last_eval;
+    return r;
   }
 
   // Decides on the current window and advances the origin (or breaks the segment).

@@ -6,13 +6,17 @@
 #include <algorithm>
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <set>
+#include <tuple>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <ifs/core/error.hpp>
+#include <ifs/core/pose.hpp>
 
 namespace ifs {
 
@@ -24,23 +28,29 @@ struct WindowFrame {
   std::size_t features = 0;
 };
 
-/// A registration of a window frame to the origin, as a selector sees it.
+/// A registration of a window frame to the origin (or, for Window::relate, to another window
+/// frame), as a selector sees it.
 struct Evaluation {
   bool valid = false;
   int inliers = 0;
+  Pose T_origin_candidate = Pose::Identity();  ///< meaningful only when valid
 };
 
 /// The origin's window: the frames after the origin (position 0 is the next frame) and a
 /// lazy, memoised registration of each of them to the origin. Selectors register only the
-/// frames they need (IFS all of them, `consecutive` one).
+/// frames they need (IFS all of them, `consecutive` one). A window may also relate two of its
+/// frames to each other (relate(a, b): frame b registered to frame a), when the pipeline that
+/// built it gives it the means (`register_pair`); selectors use it to verify a choice.
 class Window {
  public:
+  using PairFn = std::function<Evaluation(std::size_t, std::size_t)>;
   Window(std::size_t origin_frame_index, std::vector<WindowFrame> frames,
-         std::function<Evaluation(std::size_t)> register_position)
+         std::function<Evaluation(std::size_t)> register_position, PairFn register_pair = {})
       : origin_(origin_frame_index),
         frames_(std::move(frames)),
         evals_(frames_.size()),
-        register_(std::move(register_position)) {}
+        register_(std::move(register_position)),
+        register_pair_(std::move(register_pair)) {}
 
   std::size_t origin_frame_index() const noexcept { return origin_; }
   std::size_t size() const noexcept { return frames_.size(); }
@@ -58,11 +68,27 @@ class Window {
   /// The stored result; nullopt when the position was not registered.
   const std::optional<Evaluation>& result(std::size_t pos) const { return evals_.at(pos); }
 
+  /// Whether relate() is available.
+  bool can_relate() const noexcept { return bool(register_pair_); }
+  /// Registers position `b` to position `a` (T_a_b in Evaluation::T_origin_candidate), once.
+  /// Throws InvalidArgument when the window cannot relate its frames or a position is outside it.
+  const Evaluation& relate(std::size_t a, std::size_t b) {
+    if (!register_pair_) throw InvalidArgument("this window cannot relate its frames (no register_pair)");
+    if (a >= size() || b >= size() || a == b) throw InvalidArgument("Window::relate: positions out of range or equal");
+    auto it = pairs_.find({a, b});
+    if (it == pairs_.end()) it = pairs_.emplace(std::make_pair(a, b), register_pair_(a, b)).first;
+    return it->second;
+  }
+  /// Registrations relate() made, in the order (a, b) sorts.
+  const std::map<std::pair<std::size_t, std::size_t>, Evaluation>& related() const noexcept { return pairs_; }
+
  private:
   std::size_t origin_;
   std::vector<WindowFrame> frames_;
   std::vector<std::optional<Evaluation>> evals_;
   std::function<Evaluation(std::size_t)> register_;
+  PairFn register_pair_;
+  std::map<std::pair<std::size_t, std::size_t>, Evaluation> pairs_;
 };
 
 /// A selector's decision.
@@ -80,6 +106,17 @@ struct Selection {
   Rule rule = Rule::kNone;
   double threshold = 0.0;                  ///< IFS dynamic threshold (inliers)
   std::vector<std::size_t> local_maxima;   ///< IFS: positions of the histogram's local maxima
+  /// IFS with verification: each candidate checked, furthest first.
+  struct Check {
+    std::size_t candidate = 0;   ///< window position
+    std::size_t witness = 0;     ///< window position of the witness that decided (when registered)
+    std::size_t tries = 0;       ///< witnesses tried
+    bool registered = false;     ///< the candidate registered to a witness
+    double translation_m = 0.0;  ///< disagreement of the two routes (when registered)
+    double rotation_deg = 0.0;
+    bool agreed = false;
+  };
+  std::vector<Check> checks;
 };
 
 inline const char* rule_name(Selection::Rule r) {
@@ -140,9 +177,37 @@ inline Selection ifs_rule(const std::vector<int>& inliers, const std::vector<boo
   return s;
 }
 
+/// IFS verification (IfsSelector): how far a direct registration origin -> c may differ from
+/// the route origin -> w -> c through a witness frame w and still count as the same motion.
+struct VerifySettings {
+  bool enabled = true;
+  double translation_m = 0.10;
+  double rotation_deg = 3.0;
+  std::size_t max_witnesses = 3;  ///< witnesses tried per candidate at most
+};
+
+/// How T_0c (direct) and T_0w * T_wc (through the witness w) differ: translation [m] and
+/// rotation [deg] of T_0c^-1 T_0w T_wc.
+inline std::pair<double, double> route_disagreement(const Pose& T_0c, const Pose& T_0w, const Pose& T_wc) {
+  const Pose E = T_0c.inverse() * (T_0w * T_wc);
+  constexpr double kDegPerRad = 57.29577951308232;
+  return {E.translation().norm(), rotation_angle_rad(E.linear()) * kDegPerRad};
+}
+
 /// The Intelligent Frame Selector: registers every frame of the window to the origin and
 /// applies ifs_rule to the inlier histogram.
+///
+/// Verification (on by default, when the window can relate its frames): the furthest local
+/// maximum is often supported by few inliers, and on repetitive texture a few inliers can agree
+/// on a motion one texture period off. A candidate c further than the window's best-supported
+/// frame (most inliers) is therefore taken only when a witness confirms it: a nearer frame w
+/// that registered to the origin above the threshold, to which c registers directly with the
+/// same motion (origin -> w -> c agrees with origin -> c, route_disagreement within `verify`).
+/// Witnesses are tried best-supported first, at most `verify.max_witnesses`; the first that c
+/// registers to decides. A candidate no witness confirms is passed over for the next one, down
+/// to the best-supported frame itself, which needs no check. Costs a registration per try.
 struct IfsSelector {
+  VerifySettings verify;
   std::string name() const { return "ifs"; }
   Selection select(Window& w) const {
     std::vector<int> inl(w.size());
@@ -152,7 +217,43 @@ struct IfsSelector {
       inl[i] = e.inliers;
       ok[i] = e.valid;
     }
-    return ifs_rule(inl, ok);
+    Selection s = ifs_rule(inl, ok);
+    if (!verify.enabled || !w.can_relate() || s.rule != Selection::Rule::kFurthestMaximum) return s;
+    // Witnesses: valid frames above the threshold, best-supported first (nearest among equals).
+    std::vector<std::size_t> witnesses;
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (ok[i] && inl[i] > s.threshold) witnesses.push_back(i);
+    std::stable_sort(witnesses.begin(), witnesses.end(), [&](std::size_t x, std::size_t y) { return inl[x] > inl[y]; });
+    const std::size_t best = witnesses.empty() ? *s.chosen : witnesses.front();
+    for (auto it = s.local_maxima.rbegin(); it != s.local_maxima.rend(); ++it) {
+      const std::size_t c = *it;
+      if (c <= best) break;
+      if (!ok[c] || inl[c] <= s.threshold) continue;
+      Selection::Check chk;
+      chk.candidate = c;
+      std::size_t tries = 0;
+      for (std::size_t wit : witnesses) {
+        if (wit >= c) continue;  // (candidates passed over are further than c: never witnesses)
+        if (tries == verify.max_witnesses) break;
+        ++tries;
+        const Evaluation& wc = w.relate(wit, c);
+        if (!wc.valid) continue;
+        chk.witness = wit;
+        chk.registered = true;
+        std::tie(chk.translation_m, chk.rotation_deg) = route_disagreement(
+            w.result(c)->T_origin_candidate, w.result(wit)->T_origin_candidate, wc.T_origin_candidate);
+        chk.agreed = chk.translation_m <= verify.translation_m && chk.rotation_deg <= verify.rotation_deg;
+        break;
+      }
+      chk.tries = tries;
+      s.checks.push_back(chk);
+      if (chk.agreed) {
+        s.chosen = c;
+        return s;
+      }
+    }
+    s.chosen = best;
+    return s;
   }
 };
 
