@@ -64,6 +64,7 @@ struct RunArgs {
   double robust_scale_m = 0.0;
   std::size_t selector_stride = 5;
   VerifySettings verify;
+  bool backtrack = PipelineSettings{}.backtrack;
   std::string keyframes_file;
   double sharpness_level = 1.0;
   double voxel_m = 0.02;
@@ -269,6 +270,7 @@ void run_with_selector(FrameSource& src, const RunArgs& a, RunRecord& rec, Voxel
   PipelineSettings ps;
   ps.window_size = a.window;
   ps.keep_keyframe_pixels = map != nullptr;
+  ps.backtrack = a.backtrack;
 
   AnyExtractor ex;
   AnyEstimator est;
@@ -348,11 +350,12 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
   }
   {
     std::ofstream out(dir / "keyframes.txt");
-    out << "# frame_index timestamp_s segment inliers_to_previous rmse_m path\n";
+    out << "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame\n";
     for (const auto& k : rec.keyframes)
       out << k.frame.index << ' ' << std::fixed << std::setprecision(6) << k.frame.timestamp_s << ' ' << k.segment
           << ' ' << (k.segment_start ? 0 : k.registration.inliers) << ' ' << k.registration.inlier_rmse_m << ' '
-          << (k.segment_start ? "start" : k.registration.method) << '\n';
+          << (k.segment_start ? "start" : k.registration.method) << ' '
+          << (k.reference_frame_index ? std::to_string(*k.reference_frame_index) : "-") << '\n';
   }
   {
     std::vector<FrameRecord> frames = rec.frames;
@@ -367,7 +370,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
   }
   {
     std::ofstream out(dir / "windows.csv");
-    out << "origin,threshold,chosen,rule,local_maxima,histogram,checks\n";
+    out << "origin,threshold,chosen,rule,local_maxima,histogram,checks,backtrack\n";
     for (const auto& w : rec.windows) {
       out << w.origin_frame_index << ',' << std::fixed << std::setprecision(3) << w.selection.threshold << ','
           << (w.chosen_frame_index ? std::to_string(*w.chosen_frame_index) : "") << ','
@@ -389,6 +392,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
         else
           out << ":unregistered";
       }
+      out << ',' << int(w.backtrack);
       out << '\n';
     }
   }
@@ -444,6 +448,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                      {"verify_translation_m", a.verify.translation_m},
                      {"verify_rotation_deg", a.verify.rotation_deg},
                      {"verify_witnesses", a.verify.max_witnesses},
+                     {"backtrack", a.backtrack},
                      {"keyframes_file", a.keyframes_file},
                      {"sharpness_level", a.sharpness_level},
                      {"first", a.source.first},
@@ -466,6 +471,7 @@ void write_outputs(const RunArgs& a, const RunRecord& rec, const FrameSource& sr
                  {"segments", seg_span.size()},
                  {"tracking_breaks", rec.breaks.size()},
                  {"registrations", rec.stages.registrations},
+                 {"backtracks", rec.stages.backtracks},
                  {"windows", rec.windows.size()},
                  {"map_points", map ? map->size() : 0}};
   j["segments"] = segs;
@@ -572,6 +578,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--verify,!--no-verify", a->verify.enabled,
                "IFS: take a candidate beyond the window's best-supported frame only when registering it to that "
                "frame gives the same motion (one registration per check; --no-verify: the paper's rule alone)")
+      ->capture_default_str();
+  cmd->add_flag("--backtrack,!--no-backtrack", a->backtrack,
+               "When no frame of a keyframe's window registers to it, try the keyframe before it on the same "
+               "frames before declaring a tracking break")
       ->capture_default_str();
   cmd->add_option("--verify-translation", a->verify.translation_m,
                  "IFS verification: largest disagreement of the two routes [m]")

@@ -105,7 +105,7 @@ TEST(RunCli, VerificationChecksAreRecordedAndCanBeSwitchedOff) {
   EXPECT_GT(reg_on, reg_off);
   std::size_t checks_on = 0, agreed_on = 0;
   for (const auto& r : csv_rows(on / "windows.csv")) {
-    ASSERT_EQ(r.size(), 7u);
+    ASSERT_EQ(r.size(), 8u);
     if (r[6].empty()) continue;
     ++checks_on;
     agreed_on += r[6].find("agreed") != std::string::npos;
@@ -176,7 +176,8 @@ TEST(RunCli, DenseEstimatorsAndDepthFiltersAreSelectable) {
     ASSERT_EQ(r.exit_code, 0) << e << ": " << r.err;
     EXPECT_GE(read_tum((out / "trajectory.tum").string()).size(), 2u) << e;
     const std::string kf = slurp(out / "keyframes.txt");
-    EXPECT_NE(kf.find(std::string(e) == "hybrid" ? "ransac+icp" : " icp\n"), std::string::npos) << e << "\n" << kf;
+    // The path column (the reference frame follows it).
+    EXPECT_NE(kf.find(std::string(e) == "hybrid" ? " ransac+icp " : " icp "), std::string::npos) << e << "\n" << kf;
   }
   // Shi-Tomasi + KLT correspondences, with RANSAC and with the hybrid.
   for (const char* e : {"ransac", "hybrid"}) {

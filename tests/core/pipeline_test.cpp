@@ -5,6 +5,7 @@
 #include <cmath>
 #include <array>
 #include <map>
+#include <optional>
 #include <set>
 #include <random>
 
@@ -23,6 +24,7 @@ struct SyntheticWorld {
   std::vector<std::array<std::uint8_t, 32>> codes;  // a unique descriptor per landmark
   Trajectory truth;
   std::vector<bool> blurred;
+  std::map<std::size_t, int> half;  // frame -> sees only the landmarks of this parity (0 even, 1 odd)
 
   SyntheticWorld(int frames, int blur_period) {
     std::mt19937_64 rng(42);
@@ -65,6 +67,7 @@ struct SyntheticExtractor {
     for (std::size_t i = 0; i < world->landmarks.size(); ++i) {
       const Eigen::Vector3d p = T_cw * world->landmarks[i];
       if (p.z() < 0.3 || p.z() > 4.0 || std::abs(p.x()) > 0.6 * p.z() || std::abs(p.y()) > 0.45 * p.z()) continue;
+      if (const auto h = world->half.find(f.index); h != world->half.end() && int(i % 2) != h->second) continue;
       if (world->blurred[f.index] && (kept++ % 20) != 0) continue;
       out.points.push_back(p);
       out.keypoints.emplace_back(float(p.x() / p.z()), float(p.y() / p.z()));
@@ -88,11 +91,12 @@ using SynthPipeline = Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>,
 
 template <class Selector>
 StepOutput run_synthetic(const SyntheticWorld& w, Selector sel, std::size_t window = 30, std::size_t* max_kept = nullptr,
-                         std::size_t* max_delay = nullptr) {
+                         std::size_t* max_delay = nullptr, bool backtrack = true) {
   SynthPipeline<Selector> p;
   p.store.extractor.world = &w;
   p.selector = sel;
   p.settings.window_size = window;
+  p.settings.backtrack = backtrack;
   StepOutput all;
   for (std::size_t k = 0; k < w.truth.size(); ++k) {
     StepOutput o = p.push(bare_frame(k, w.truth[k].timestamp_s));
@@ -144,9 +148,14 @@ TEST(Pipeline, IfsRecoversTheExactTrajectoryAndSkipsBlurredFrames) {
 TEST(Pipeline, ConsecutiveBreaksOnBlurredFramesWhereIfsDoesNot) {
   const SyntheticWorld w(300, 8);
   const StepOutput ifs = run_synthetic(w, IfsSelector{});
-  const StepOutput cons = run_synthetic(w, ConsecutiveSelector{});
+  // The paper's baseline: every frame registered to the previous one, nothing else.
+  const StepOutput cons = run_synthetic(w, ConsecutiveSelector{}, 30, nullptr, nullptr, /*backtrack=*/false);
   EXPECT_TRUE(ifs.breaks.empty());
   EXPECT_GT(cons.breaks.size(), 5u);
+  // Backtracking (the default) bridges some of its dead ends, not all.
+  const StepOutput cons_bt = run_synthetic(w, ConsecutiveSelector{});
+  EXPECT_LT(cons_bt.breaks.size(), cons.breaks.size());
+  EXPECT_GT(cons_bt.breaks.size(), 0u);
   // The windows IFS decided on record the paper's histogram and threshold.
   ASSERT_FALSE(ifs.windows.empty());
   const WindowRecord& first = ifs.windows.front();
@@ -154,6 +163,44 @@ TEST(Pipeline, ConsecutiveBreaksOnBlurredFramesWhereIfsDoesNot) {
   EXPECT_GT(first.selection.threshold, 4.0);
   ASSERT_TRUE(first.chosen_frame_index);
   EXPECT_EQ(first.selection.rule, Selection::Rule::kFurthestMaximum);
+}
+
+// Keyframe 10 sees only the even landmarks, frames 11-15 only the odd ones: 10 registers to
+// keyframe 5, but stride's next frame (15) shares nothing with 10 - a dead end. Backtracking
+// registers 15 to keyframe 5 instead; the trajectory stays exact and in one segment.
+TEST(Pipeline, BacktrackingBridgesADeadEndFromTheKeyframeBeforeIt) {
+  SyntheticWorld w(60, 0);
+  w.half[10] = 0;
+  for (std::size_t k = 11; k <= 15; ++k) w.half[k] = 1;
+  const StepOutput o = run_synthetic(w, StrideSelector{5});
+  EXPECT_TRUE(o.breaks.empty());
+  std::vector<std::size_t> kf;
+  std::map<std::size_t, std::optional<std::size_t>> ref;
+  for (const auto& k : o.keyframes) kf.push_back(k.frame.index), ref[k.frame.index] = k.reference_frame_index;
+  ASSERT_GE(kf.size(), 5u);
+  EXPECT_EQ((std::vector<std::size_t>(kf.begin(), kf.begin() + 5)), (std::vector<std::size_t>{0, 5, 10, 15, 20}));
+  EXPECT_FALSE(ref[0]);
+  EXPECT_EQ(ref[10], std::optional<std::size_t>(5));
+  EXPECT_EQ(ref[15], std::optional<std::size_t>(5));  // the backtrack
+  EXPECT_EQ(ref[20], std::optional<std::size_t>(15));
+  std::size_t backtracked = 0;
+  for (const auto& r : o.windows)
+    if (r.backtrack) {
+      ++backtracked;
+      EXPECT_EQ(r.origin_frame_index, 5u);
+      EXPECT_EQ(r.chosen_frame_index, std::optional<std::size_t>(15));
+    }
+  EXPECT_EQ(backtracked, 1u);
+  const Trajectory truth = truth_from_first(w);
+  for (const auto& k : o.keyframes)  // no alignment: the poses themselves are exact
+    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
+        << "keyframe " << k.frame.index;
+
+  // Without it: a break after the dead end.
+  const StepOutput plain = run_synthetic(w, StrideSelector{5}, 30, nullptr, nullptr, /*backtrack=*/false);
+  ASSERT_EQ(plain.breaks.size(), 1u);
+  EXPECT_EQ(plain.breaks[0].after_frame_index, 10u);
+  for (const auto& r : plain.windows) EXPECT_FALSE(r.backtrack);
 }
 
 TEST(Pipeline, WithoutBlurEverySelectorTracksExactly) {

@@ -33,6 +33,10 @@ struct PipelineSettings {
   /// Keyframe events carry the frame's pixels (for map fusion). When false, pixels are dropped
   /// as soon as the features are extracted: memory is then the features of the window only.
   bool keep_keyframe_pixels = true;
+  /// When no frame of the origin's window registers to it (a dead end), the previous keyframe
+  /// is tried on the same frames before a tracking break is declared: the dead-end keyframe
+  /// stays in the trajectory and the next one is registered to the keyframe before it.
+  bool backtrack = true;
 };
 
 /// A keyframe: a frame selected as origin, with its pose.
@@ -41,7 +45,10 @@ struct KeyframeEvent {
   Pose T_world_camera = Pose::Identity();
   int segment = 0;             ///< segments are separated by tracking breaks
   bool segment_start = false;  ///< first keyframe of its segment: no registration to a previous one
-  RigidResult registration;    ///< T_origin_candidate to the previous keyframe (invalid at a segment start)
+  RigidResult registration;    ///< T_origin_candidate to the reference keyframe (invalid at a segment start)
+  /// The keyframe it was registered to: the previous one, or the one before it after a
+  /// backtrack (unset at a segment start).
+  std::optional<std::size_t> reference_frame_index;
 };
 
 /// One frame as it left the buffer.
@@ -64,6 +71,7 @@ struct WindowRecord {
   std::vector<bool> valid;
   Selection selection;
   std::optional<std::size_t> chosen_frame_index;
+  bool backtrack = false;  ///< the origin is the keyframe before a dead end (PipelineSettings::backtrack)
 };
 
 /// A tracking break: no frame of the origin's window could be registered.
@@ -93,6 +101,7 @@ struct StageTimes {
   double ransac_s = 0.0;
   double selection_s = 0.0;  ///< selector logic, excluding the registrations it asked for
   std::size_t registrations = 0;
+  std::size_t backtracks = 0;  ///< dead ends bridged from the keyframe before them
 };
 
 /// Matcher contract (a pipeline's Matcher provides):
@@ -204,6 +213,13 @@ class Pipeline {
     bool selected = false;
     int segment = -1;
   };
+  // The keyframe before the origin, kept for backtracking (its features outlive its release).
+  struct Reference {
+    std::size_t frame_index = 0;
+    double timestamp_s = 0.0;
+    std::shared_ptr<const FrameFeatures> features;
+    Pose pose = Pose::Identity();
+  };
 
   std::optional<Frame> next_frame() {
     if constexpr (std::is_pointer_v<Source> || is_smart_pointer<Source>::value)
@@ -236,7 +252,9 @@ class Pipeline {
     }
   }
 
-  Window make_window(std::size_t n) {
+  // The window of the first n buffered frames, registered to `ref` (the origin's features, or
+  // the previous keyframe's when backtracking).
+  Window make_window(std::size_t n, std::size_t ref_index, std::shared_ptr<const FrameFeatures> ref) {
     std::vector<WindowFrame> frames;
     frames.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -244,13 +262,14 @@ class Pipeline {
       frames.push_back({buffer_[i].frame.index, buffer_[i].frame.timestamp_s, f.sharpness, f.size()});
     }
     return Window(
-        origin_->frame.index, std::move(frames), [this](std::size_t pos) { return register_position(pos); },
+        ref_index, std::move(frames), [this, ref](std::size_t pos) { return register_position(*ref, pos); },
         [this](std::size_t a, std::size_t b) { return register_pair(a, b); });
   }
+  Window make_window(std::size_t n) { return make_window(n, origin_->frame.index, origin_->features); }
 
-  Evaluation register_position(std::size_t pos) {
+  Evaluation register_position(const FrameFeatures& ref, std::size_t pos) {
     Entry& cand = buffer_[pos];
-    cand.last_result = register_features(*origin_->features, *cand.features);
+    cand.last_result = register_features(ref, *cand.features);
     cand.last_eval = Evaluation{cand.last_result.valid, cand.last_result.inliers, cand.last_result.T_origin_candidate};
     return *cand.last_eval;
   }
@@ -278,17 +297,16 @@ class Pipeline {
   }
 
   // Decides on the current window and advances the origin (or breaks the segment).
-  void step(StepOutput& out, bool at_end) {
-    // The window is what is buffered: at most N frames, except for a selector with its own
-    // ready() (manual), which may look further, up to max_buffer.
-    Window w = make_window(has_ready<Selector>::value ? buffer_.size() : std::min(buffer_.size(), settings.window_size));
+  // Lets the selector decide on window `w` (registered to frame `ref_index`) and records it.
+  Selection decide(Window& w, StepOutput& out, bool backtrack) {
     const double reg_before = times_.matching_s + times_.ransac_s;
     const auto t0 = Clock::now();
     Selection sel = selector.select(w);
     times_.selection_s += seconds_since(t0) - (times_.matching_s + times_.ransac_s - reg_before);
 
     WindowRecord rec;
-    rec.origin_frame_index = origin_->frame.index;
+    rec.origin_frame_index = w.origin_frame_index();
+    rec.backtrack = backtrack;
     for (std::size_t i = 0; i < w.size(); ++i) {
       rec.frame_indices.push_back(w.frame(i).frame_index);
       rec.inliers.push_back(w.result(i) ? w.result(i)->inliers : -1);
@@ -299,23 +317,52 @@ class Pipeline {
     if (sel.chosen) rec.chosen_frame_index = w.frame(*sel.chosen).frame_index;
     rec.selection = sel;
     out.windows.push_back(std::move(rec));
+    return sel;
+  }
+
+  // Window position p becomes the origin, registered to `ref` (the origin or, after a
+  // backtrack, the keyframe before it); the frames before it leave unselected.
+  void advance(StepOutput& out, std::size_t p, const Reference& ref) {
+    for (std::size_t i = 0; i < p; ++i) release_entry(buffer_[i], out, false);
+    Entry chosen = std::move(buffer_[p]);
+    buffer_.erase(buffer_.begin(), buffer_.begin() + std::ptrdiff_t(p) + 1);
+    chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
+    Reference before{origin_->frame.index, origin_->frame.timestamp_s, origin_->features, origin_->pose};
+    const bool backtracked = ref.frame_index != origin_->frame.index;
+    release_entry(*origin_, out, true, /*as_origin=*/true);
+    origin_ = std::move(chosen);
+    // A backtrack keeps its reference: the dead end is not a keyframe to return to.
+    previous_ = backtracked ? ref : std::move(before);
+    for (auto& e : buffer_) e.last_eval.reset();
+    emit_keyframe(out, false, ref.frame_index);
+  }
+
+  void step(StepOutput& out, bool at_end) {
+    // The window is what is buffered: at most N frames, except for a selector with its own
+    // ready() (manual), which may look further, up to max_buffer.
+    const std::size_t n = has_ready<Selector>::value ? buffer_.size() : std::min(buffer_.size(), settings.window_size);
+    Window w = make_window(n);
+    Selection sel = decide(w, out, false);
 
     if (sel.chosen) {
       if (pending_start_) {  // the segment's first registration: its origin becomes a keyframe
         emit_keyframe(out, true);
         pending_start_ = false;
       }
-      const std::size_t p = *sel.chosen;
-      for (std::size_t i = 0; i < p; ++i) release_entry(buffer_[i], out, false);
-      Entry chosen = std::move(buffer_[p]);
-      buffer_.erase(buffer_.begin(), buffer_.begin() + std::ptrdiff_t(p) + 1);
-      const Pose T_world = origin_->pose * chosen.last_result.T_origin_candidate;
-      release_entry(*origin_, out, true, /*as_origin=*/true);
-      chosen.pose = T_world;
-      origin_ = std::move(chosen);
-      for (auto& e : buffer_) e.last_eval.reset();
-      emit_keyframe(out, false);
+      advance(out, *sel.chosen,
+              Reference{origin_->frame.index, origin_->frame.timestamp_s, origin_->features, origin_->pose});
       return;
+    }
+    if (settings.backtrack && !pending_start_ && previous_ && sel.rule != Selection::Rule::kEnd) {
+      // A dead end: the keyframe before the origin may still reach the frames after it.
+      Window back = make_window(n, previous_->frame_index, previous_->features);
+      const Selection bsel = decide(back, out, true);
+      if (bsel.chosen) {
+        ++times_.backtracks;
+        const Reference ref = *previous_;
+        advance(out, *bsel.chosen, ref);
+        return;
+      }
     }
     if (sel.rule == Selection::Rule::kEnd) {
       for (auto& e : buffer_) release_entry(e, out, false);
@@ -344,6 +391,7 @@ class Pipeline {
     last_pose_ = origin_->pose;
     release_entry(*origin_, out, true, true);
     origin_.reset();
+    previous_.reset();
     ++segment_;
     start_segment(out);
   }
@@ -353,6 +401,7 @@ class Pipeline {
       release_entry(buffer_.front(), out, false);
       buffer_.pop_front();
     }
+    previous_.reset();  // a segment's first keyframe has none before it
     if (buffer_.empty()) return;
     origin_ = std::move(buffer_.front());
     buffer_.pop_front();
@@ -362,8 +411,9 @@ class Pipeline {
     for (auto& e : buffer_) e.last_eval.reset();
   }
 
-  void emit_keyframe(StepOutput& out, bool segment_start) {
+  void emit_keyframe(StepOutput& out, bool segment_start, std::optional<std::size_t> reference = std::nullopt) {
     KeyframeEvent k;
+    k.reference_frame_index = reference;
     k.frame = origin_->frame;
     if (!settings.keep_keyframe_pixels) {
       k.frame.color = {};
@@ -418,6 +468,7 @@ class Pipeline {
 
   std::deque<Entry> buffer_;
   std::optional<Entry> origin_;
+  std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
   int segment_ = 0;
   bool pending_start_ = false;
