@@ -24,6 +24,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -77,12 +78,13 @@ struct Config {
   std::string selector;  // ifs | consecutive
   std::string matcher;   // bf | flann
   std::size_t window;
+  bool paper_rule = false;  // IFS without ifs's verification and backtracking
 };
 
 const std::vector<Config> kConfigs = {
     {"ifs-N10-bf", "ifs", "bf", 10},       {"ifs-N30-bf", "ifs", "bf", 30},
     {"ifs-N60-bf", "ifs", "bf", 60},       {"ifs-N30-flann", "ifs", "flann", 30},
-    {"consecutive-bf", "consecutive", "bf", 30},
+    {"ifs-N30-bf-paper", "ifs", "bf", 30, true}, {"consecutive-bf", "consecutive", "bf", 30},
 };
 
 template <class Matcher, class Selector>
@@ -91,12 +93,15 @@ json run_pipeline(const Config& c, const fs::path& seq, std::size_t frames, Matc
   ifs::PipelineSettings ps;
   ps.window_size = c.window;
   ps.keep_keyframe_pixels = false;
+  ps.backtrack = !c.paper_rule;
+  Selector selector{};
+  if constexpr (std::is_same_v<Selector, ifs::IfsSelector>) selector.verify.enabled = !c.paper_rule;
   ifs::RangeOptions range;
   range.last = frames - 1;
   TimedSource src{std::make_unique<ifs::RangeSource>(ifs::open_7scenes(seq.string()), range)};
   ifs::Pipeline<TimedSource, ifs::WindowFeatureStore<ifs::FeatureExtractor>, Matcher, Selector> p(
       std::move(src), ifs::WindowFeatureStore<ifs::FeatureExtractor>(ifs::FeatureExtractor(fset)), std::move(matcher),
-      Selector{}, ifs::RansacSvdEstimator{}, ps);
+      selector, ifs::RansacSvdEstimator{}, ps);
 
   ifs::Trajectory traj;
   json rss = json::array();
@@ -116,6 +121,7 @@ json run_pipeline(const Config& c, const fs::path& seq, std::size_t frames, Matc
   j["selector"] = c.selector;
   j["matcher"] = c.matcher;
   j["window"] = c.window;
+  j["paper_rule"] = c.paper_rule;
   j["frames"] = p.source.read;
   j["total_s"] = total;
   j["fps"] = n / total;
@@ -126,6 +132,7 @@ json run_pipeline(const Config& c, const fs::path& seq, std::size_t frames, Matc
                        {"selection", 1e3 * t.selection_s / n}, {"other", 1e3 * other / n},
                        {"total", 1e3 * total / n}};
   j["registrations"] = t.registrations;
+  j["backtracks"] = t.backtracks;
   j["registrations_per_frame"] = double(t.registrations) / n;
   j["ms_per_registration"] = t.registrations ? 1e3 * (t.matching_s + t.ransac_s) / double(t.registrations) : 0.0;
   j["keyframes"] = traj.size();
