@@ -201,6 +201,16 @@ TEST(Pipeline, BacktrackingBridgesADeadEndFromTheKeyframeBeforeIt) {
   ASSERT_EQ(plain.breaks.size(), 1u);
   EXPECT_EQ(plain.breaks[0].after_frame_index, 10u);
   for (const auto& r : plain.windows) EXPECT_FALSE(r.backtrack);
+
+  // A hand-picked list names its keyframes: no detour, the dead end is a break.
+  ManualSelector m;
+  for (std::size_t k = 5; k < 60; k += 5) m.keyframes.insert(k);
+  const StepOutput manual = run_synthetic(w, m);
+  for (const auto& r : manual.windows) EXPECT_FALSE(r.backtrack);
+  ASSERT_FALSE(manual.breaks.empty());
+  EXPECT_EQ(manual.breaks[0].after_frame_index, 10u);
+  for (const auto& k : manual.keyframes)  // a segment starts where it can; every step lands on the list
+    EXPECT_TRUE(k.segment_start || m.keyframes.count(k.frame.index)) << k.frame.index;
 }
 
 TEST(Pipeline, WithoutBlurEverySelectorTracksExactly) {

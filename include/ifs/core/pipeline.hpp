@@ -36,6 +36,7 @@ struct PipelineSettings {
   /// When no frame of the origin's window registers to it (a dead end), the previous keyframe
   /// is tried on the same frames before a tracking break is declared: the dead-end keyframe
   /// stays in the trajectory and the next one is registered to the keyframe before it.
+  /// Selectors may opt out (`static constexpr bool backtracks = false`: the manual list).
   bool backtrack = true;
 };
 
@@ -213,13 +214,14 @@ class Pipeline {
     bool selected = false;
     int segment = -1;
   };
-  // The keyframe before the origin, kept for backtracking (its features outlive its release).
+  // A keyframe a window is registered to: the origin, or the keyframe before it (kept for
+  // backtracking; its features outlive its release from the store).
   struct Reference {
     std::size_t frame_index = 0;
-    double timestamp_s = 0.0;
     std::shared_ptr<const FrameFeatures> features;
     Pose pose = Pose::Identity();
   };
+  static Reference reference_of(const Entry& e) { return {e.frame.index, e.features, e.pose}; }
 
   std::optional<Frame> next_frame() {
     if constexpr (std::is_pointer_v<Source> || is_smart_pointer<Source>::value)
@@ -296,8 +298,7 @@ class Pipeline {
     return r;
   }
 
-  // Decides on the current window and advances the origin (or breaks the segment).
-  // Lets the selector decide on window `w` (registered to frame `ref_index`) and records it.
+  // Lets the selector decide on window `w` and records the decision.
   Selection decide(Window& w, StepOutput& out, bool backtrack) {
     const double reg_before = times_.matching_s + times_.ransac_s;
     const auto t0 = Clock::now();
@@ -320,23 +321,23 @@ class Pipeline {
     return sel;
   }
 
-  // Window position p becomes the origin, registered to `ref` (the origin or, after a
-  // backtrack, the keyframe before it); the frames before it leave unselected.
-  void advance(StepOutput& out, std::size_t p, const Reference& ref) {
+  // Window position p becomes the origin, registered to `ref`: the origin or, when
+  // `backtracked`, the keyframe before it. The frames before p leave unselected.
+  void advance(StepOutput& out, std::size_t p, const Reference& ref, bool backtracked) {
     for (std::size_t i = 0; i < p; ++i) release_entry(buffer_[i], out, false);
     Entry chosen = std::move(buffer_[p]);
     buffer_.erase(buffer_.begin(), buffer_.begin() + std::ptrdiff_t(p) + 1);
     chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
-    Reference before{origin_->frame.index, origin_->frame.timestamp_s, origin_->features, origin_->pose};
-    const bool backtracked = ref.frame_index != origin_->frame.index;
+    // After a backtrack the reference stays the keyframe before the next origin: the dead end
+    // is not one to return to.
+    previous_ = backtracked ? ref : reference_of(*origin_);
     release_entry(*origin_, out, true, /*as_origin=*/true);
     origin_ = std::move(chosen);
-    // A backtrack keeps its reference: the dead end is not a keyframe to return to.
-    previous_ = backtracked ? ref : std::move(before);
     for (auto& e : buffer_) e.last_eval.reset();
     emit_keyframe(out, false, ref.frame_index);
   }
 
+  // Decides on the current window and advances the origin (or backtracks, or breaks the segment).
   void step(StepOutput& out, bool at_end) {
     // The window is what is buffered: at most N frames, except for a selector with its own
     // ready() (manual), which may look further, up to max_buffer.
@@ -349,18 +350,18 @@ class Pipeline {
         emit_keyframe(out, true);
         pending_start_ = false;
       }
-      advance(out, *sel.chosen,
-              Reference{origin_->frame.index, origin_->frame.timestamp_s, origin_->features, origin_->pose});
+      advance(out, *sel.chosen, reference_of(*origin_), /*backtracked=*/false);
       return;
     }
-    if (settings.backtrack && !pending_start_ && previous_ && sel.rule != Selection::Rule::kEnd) {
+    if (settings.backtrack && selector_backtracks() && !pending_start_ && previous_ &&
+        sel.rule != Selection::Rule::kEnd) {
       // A dead end: the keyframe before the origin may still reach the frames after it.
       Window back = make_window(n, previous_->frame_index, previous_->features);
       const Selection bsel = decide(back, out, true);
       if (bsel.chosen) {
         ++times_.backtracks;
         const Reference ref = *previous_;
-        advance(out, *bsel.chosen, ref);
+        advance(out, *bsel.chosen, ref, /*backtracked=*/true);
         return;
       }
     }
@@ -458,6 +459,17 @@ class Pipeline {
   struct has_name : std::false_type {};
   template <class S>
   struct has_name<S, std::void_t<decltype(std::declval<const S&>().name())>> : std::true_type {};
+
+  template <class S, class = void>
+  struct has_backtracks : std::false_type {};
+  template <class S>
+  struct has_backtracks<S, std::void_t<decltype(S::backtracks)>> : std::true_type {};
+  static constexpr bool selector_backtracks() {
+    if constexpr (has_backtracks<Selector>::value)
+      return Selector::backtracks;
+    else
+      return true;
+  }
 
   std::string selector_name() const {
     if constexpr (has_name<Selector>::value)

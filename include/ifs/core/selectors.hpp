@@ -137,7 +137,12 @@ inline const char* rule_name(Selection::Rule r) {
 ///   bool ready(const Window& w, std::size_t window_size) const; // optional: enough frames buffered
 ///                                                             //   to decide (default: w.size() >= window_size)
 ///   std::string name() const;                                 // optional
-/// select() must only choose positions whose evaluate() is valid.
+///   static constexpr bool backtracks = ...;                   // optional (default true): whether the
+///                                                             //   pipeline may ask it to decide on
+///                                                             //   the window of the keyframe before
+///                                                             //   a dead end (PipelineSettings::backtrack)
+/// select() must only choose positions whose evaluate() is valid. A selector may verify a choice
+/// with Window::relate when the window can_relate() (the pipeline's windows can).
 
 /// The IFS rule on an inlier histogram (the paper, Section III.C):
 /// local maxima of the histogram; threshold = mean inlier count of the frames with more than
@@ -286,6 +291,9 @@ struct StrideSelector {
 /// The human-assisted process: keyframes from a list of frame indices.
 struct ManualSelector {
   std::set<std::size_t> keyframes;  ///< frame indices (Frame::index)
+  /// The list names the keyframes: a dead end is a tracking break, not a detour through a frame
+  /// the list does not name.
+  static constexpr bool backtracks = false;
   std::string name() const { return "manual"; }
 
   std::optional<std::size_t> next_listed(std::size_t origin) const {
