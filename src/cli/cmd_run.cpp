@@ -575,14 +575,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--robust-scale", a->robust_scale_m, "Cauchy scale [m] of a reweighted refit on the inliers (0: off)")
       ->capture_default_str();
   cmd->add_option("--selector-stride", a->selector_stride, "k of --selector stride")->capture_default_str();
-  cmd->add_flag("--verify,!--no-verify", a->verify.enabled,
-               "IFS: take a candidate beyond the window's best-supported frame only when registering it to that "
-               "frame gives the same motion (one registration per check; --no-verify: the paper's rule alone)")
-      ->capture_default_str();
-  cmd->add_flag("--backtrack,!--no-backtrack", a->backtrack,
-               "When no frame of a keyframe's window registers to it, try the keyframe before it on the same "
-               "frames before declaring a tracking break")
-      ->capture_default_str();
+  cmd->add_flag_callback("--no-verify", [a] { a->verify.enabled = false; },
+               "IFS without its verification (the paper's rule alone). By default IFS takes a candidate beyond the window's best-supported frame only when a witness "
+               "(a nearer frame above the threshold) registers to it with the same motion");
+  cmd->add_flag_callback("--no-backtrack", [a] { a->backtrack = false; },
+               "Declare a tracking break as soon as no frame of a keyframe's window registers to it. By default "
+               "the keyframe before it is tried on the same frames first");
   cmd->add_option("--verify-translation", a->verify.translation_m,
                  "IFS verification: largest disagreement of the two routes [m]")
       ->capture_default_str()
