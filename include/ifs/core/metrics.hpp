@@ -115,8 +115,6 @@ struct AlignedPairs {
 
 namespace detail {
 
-constexpr double kDegPerRad = 57.295779513082320876798;
-
 /// Alignment of `est` positions onto `gt` positions. Throws InputError naming est_name for fewer
 /// than 3 pairs (SE3/Sim3) or a degenerate configuration.
 inline Similarity align_points(const std::vector<Eigen::Vector3d>& est, const std::vector<Eigen::Vector3d>& gt,
@@ -297,9 +295,9 @@ inline RpeResult relative_pose_error(const Trajectory& gt, const Trajectory& est
     const Pose dP = r.data.est_aligned[i].inverse() * r.data.est_aligned[j];
     // Pose::inverse() assumes an isometry: after a Sim(3) alignment the linear part is still a
     // rotation (the scale is applied to translations only), so this holds.
-    const Pose E = dQ.inverse() * dP;
-    r.errors_m.push_back(E.translation().norm());
-    r.errors_deg.push_back(rotation_angle_rad(E.linear()) * detail::kDegPerRad);
+    const PoseDifference e = pose_difference(dQ, dP);
+    r.errors_m.push_back(e.translation_m);
+    r.errors_deg.push_back(e.rotation_deg);
   }
   r.translation = error_stats(r.errors_m);
   r.rotation_deg = error_stats(r.errors_deg);
@@ -373,9 +371,8 @@ inline ConsistentStretch longest_consistent_stretch(const Trajectory& gt, const 
     if (i > 0 && cur.keyframes > 0 && gt_of[i] && segment_of[i] == segment_of[i - 1]) {
       const Pose step_est = est[i - 1].T_world_camera.inverse() * est[i].T_world_camera;
       const Pose step_gt = gt[*gt_of[i - 1]].T_world_camera.inverse() * gt[*gt_of[i]].T_world_camera;
-      const Pose E = step_gt.inverse() * step_est;
-      continues = E.translation().norm() <= max_step_m &&
-                  rotation_angle_rad(E.linear()) * detail::kDegPerRad <= max_step_deg;
+      const PoseDifference e = pose_difference(step_gt, step_est);
+      continues = e.translation_m <= max_step_m && e.rotation_deg <= max_step_deg;
     }
     if (continues) {
       cur.last_s = est[i].timestamp_s;

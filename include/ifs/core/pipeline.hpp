@@ -254,9 +254,9 @@ class Pipeline {
     }
   }
 
-  // The window of the first n buffered frames, registered to `ref` (the origin's features, or
-  // the previous keyframe's when backtracking).
-  Window make_window(std::size_t n, std::size_t ref_index, std::shared_ptr<const FrameFeatures> ref) {
+  // The window of the first n buffered frames, registered to `ref` (the origin, or the keyframe
+  // before it when backtracking).
+  Window make_window(std::size_t n, const Reference& ref) {
     std::vector<WindowFrame> frames;
     frames.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -264,10 +264,11 @@ class Pipeline {
       frames.push_back({buffer_[i].frame.index, buffer_[i].frame.timestamp_s, f.sharpness, f.size()});
     }
     return Window(
-        ref_index, std::move(frames), [this, ref](std::size_t pos) { return register_position(*ref, pos); },
+        ref.frame_index, std::move(frames),
+        [this, features = ref.features](std::size_t pos) { return register_position(*features, pos); },
         [this](std::size_t a, std::size_t b) { return register_pair(a, b); });
   }
-  Window make_window(std::size_t n) { return make_window(n, origin_->frame.index, origin_->features); }
+  Window make_window(std::size_t n) { return make_window(n, reference_of(*origin_)); }
 
   Evaluation register_position(const FrameFeatures& ref, std::size_t pos) {
     Entry& cand = buffer_[pos];
@@ -356,7 +357,7 @@ class Pipeline {
     if (settings.backtrack && selector_backtracks() && !pending_start_ && previous_ &&
         sel.rule != Selection::Rule::kEnd) {
       // A dead end: the keyframe before the origin may still reach the frames after it.
-      Window back = make_window(n, previous_->frame_index, previous_->features);
+      Window back = make_window(n, *previous_);
       const Selection bsel = decide(back, out, true);
       if (bsel.chosen) {
         ++times_.backtracks;

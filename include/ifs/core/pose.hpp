@@ -28,6 +28,21 @@ inline double rotation_angle_rad(const Eigen::Matrix3d& R) {
   return std::acos(c);
 }
 
+namespace detail {
+constexpr double kDegPerRad = 57.295779513082320876798;
+}  // namespace detail
+
+/// How far B is from A: the translation [m] and rotation angle [deg] of A^-1 B (an error
+/// between two relative poses, a disagreement between two routes).
+struct PoseDifference {
+  double translation_m = 0.0;
+  double rotation_deg = 0.0;
+};
+inline PoseDifference pose_difference(const Pose& A, const Pose& B) {
+  const Pose E = A.inverse() * B;
+  return {E.translation().norm(), rotation_angle_rad(E.linear()) * detail::kDegPerRad};
+}
+
 /// Projects a near-rotation matrix onto SO(3) (nearest in Frobenius norm).
 inline Eigen::Matrix3d orthonormalize(const Eigen::Matrix3d& M) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);

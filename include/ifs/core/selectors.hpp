@@ -10,7 +10,6 @@
 #include <numeric>
 #include <optional>
 #include <set>
-#include <tuple>
 #include <string>
 #include <utility>
 #include <vector>
@@ -79,8 +78,6 @@ class Window {
     if (it == pairs_.end()) it = pairs_.emplace(std::make_pair(a, b), register_pair_(a, b)).first;
     return it->second;
   }
-  /// Registrations relate() made, in the order (a, b) sorts.
-  const std::map<std::pair<std::size_t, std::size_t>, Evaluation>& related() const noexcept { return pairs_; }
 
  private:
   std::size_t origin_;
@@ -191,14 +188,6 @@ struct VerifySettings {
   std::size_t max_witnesses = 3;  ///< witnesses tried per candidate at most
 };
 
-/// How T_0c (direct) and T_0w * T_wc (through the witness w) differ: translation [m] and
-/// rotation [deg] of T_0c^-1 T_0w T_wc.
-inline std::pair<double, double> route_disagreement(const Pose& T_0c, const Pose& T_0w, const Pose& T_wc) {
-  const Pose E = T_0c.inverse() * (T_0w * T_wc);
-  constexpr double kDegPerRad = 57.29577951308232;
-  return {E.translation().norm(), rotation_angle_rad(E.linear()) * kDegPerRad};
-}
-
 /// The Intelligent Frame Selector: registers every frame of the window to the origin and
 /// applies ifs_rule to the inlier histogram.
 ///
@@ -207,7 +196,7 @@ inline std::pair<double, double> route_disagreement(const Pose& T_0c, const Pose
 /// on a motion one texture period off. A candidate c further than the window's best-supported
 /// frame (most inliers) is therefore taken only when a witness confirms it: a nearer frame w
 /// that registered to the origin above the threshold, to which c registers directly with the
-/// same motion (origin -> w -> c agrees with origin -> c, route_disagreement within `verify`).
+/// same motion (origin -> w -> c agrees with origin -> c: their pose_difference within `verify`).
 /// Witnesses are tried best-supported first, at most `verify.max_witnesses`; the first that c
 /// registers to decides. A candidate no witness confirms is passed over for the next one, down
 /// to the best-supported frame itself, which needs no check. Costs a registration per try.
@@ -229,7 +218,7 @@ struct IfsSelector {
     for (std::size_t i = 0; i < w.size(); ++i)
       if (ok[i] && inl[i] > s.threshold) witnesses.push_back(i);
     std::stable_sort(witnesses.begin(), witnesses.end(), [&](std::size_t x, std::size_t y) { return inl[x] > inl[y]; });
-    const std::size_t best = witnesses.empty() ? *s.chosen : witnesses.front();
+    const std::size_t best = witnesses.front();  // the rule's choice is valid and above the threshold: never empty
     for (auto it = s.local_maxima.rbegin(); it != s.local_maxima.rend(); ++it) {
       const std::size_t c = *it;
       if (c <= best) break;
@@ -245,8 +234,10 @@ struct IfsSelector {
         if (!wc.valid) continue;
         chk.witness = wit;
         chk.registered = true;
-        std::tie(chk.translation_m, chk.rotation_deg) = route_disagreement(
-            w.result(c)->T_origin_candidate, w.result(wit)->T_origin_candidate, wc.T_origin_candidate);
+        const PoseDifference d =
+            pose_difference(w.result(c)->T_origin_candidate, w.result(wit)->T_origin_candidate * wc.T_origin_candidate);
+        chk.translation_m = d.translation_m;
+        chk.rotation_deg = d.rotation_deg;
         chk.agreed = chk.translation_m <= verify.translation_m && chk.rotation_deg <= verify.rotation_deg;
         break;
       }
