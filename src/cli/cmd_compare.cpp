@@ -266,11 +266,15 @@ std::string ifs_figures(const RunRow& r) {
       if (x.find("agreed") == std::string::npos) out.push_back(x.substr(0, x.find_first_of("@:")));
     return out;
   };
-  bool shows_rejection = false;
-  for (std::size_t wi : picks) shows_rejection = shows_rejection || !passed_over(windows[wi]).empty();
-  for (std::size_t i = 0; i < windows.size() && !shows_rejection; ++i)
-    if (windows[i].size() >= 7 && windows[i][3] == "furthest-maximum" && !passed_over(windows[i]).empty())
-      picks.push_back(i), shows_rejection = true;
+  auto shows_rejection = [&](std::size_t i) {
+    return windows[i][3] == "furthest-maximum" && !passed_over(windows[i]).empty();
+  };
+  if (std::none_of(picks.begin(), picks.end(), shows_rejection))
+    for (std::size_t i = 0; i < windows.size(); ++i)
+      if (windows[i].size() >= 4 && shows_rejection(i)) {
+        picks.push_back(i);
+        break;
+      }
   for (std::size_t wi : picks) {
     const auto& w = windows[wi];
     std::vector<std::pair<double, double>> all, maxima, chosen, rejected;

@@ -29,6 +29,7 @@
 #include <ifs/core/tum_io.hpp>
 
 #include "commands.hpp"
+#include "svg_plot.hpp"
 
 namespace ifs::cli {
 
@@ -201,12 +202,6 @@ Figure eval_figure(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eig
   return f;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return out;
-}
-
 void write_svg(const std::string& path, const Figure& f) {
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot open for writing");
@@ -222,7 +217,7 @@ void write_svg(const std::string& path, const Figure& f) {
   }
   for (const auto& t : f.texts)
     out << "<text x=\"" << t.x << "\" y=\"" << t.y << "\" font-family=\"sans-serif\" font-size=\"" << t.size << "\">"
-        << xml_escape(t.s) << "</text>\n";
+        << html_escape(t.s) << "</text>\n";
   out << "</svg>\n";
   if (!out) throw InputError(path, "write failed");
 }

@@ -42,7 +42,7 @@ class SvgPlot {
 /// Colors for the i-th series.
 const char* series_color(std::size_t i);
 
-/// Escapes &, <, > and quotes for HTML.
+/// Escapes &, <, > and quotes for HTML and XML (SVG) text.
 std::string html_escape(const std::string& s);
 
 }  // namespace ifs::cli
