@@ -42,6 +42,16 @@ target_link_libraries(ifs_core INTERFACE Eigen3::Eigen)
 target_compile_features(ifs_core INTERFACE cxx_std_17)
 set(IFS_EXPORTED_TARGETS ifs_core)
 
+# ---- ifs::sim: the synthetic hallway renderer and the gait blur (Eigen only) ---------------
+add_subdirectory(src/sim)
+list(APPEND IFS_EXPORTED_TARGETS ifs_sim)
+# ---- end ifs::sim ---------------------------------------------------------------------------
+
+# ---- ifs::io: the run folder `ifs run` writes and `ifs compare` reads (RunRecord) ----------
+find_package(nlohmann_json 3 REQUIRED)
+add_subdirectory(src/io)
+list(APPEND IFS_EXPORTED_TARGETS ifs_io)
+
 # ---- ifs::opencv ---------------------------------------------------------------------------
 if(IFS_WITH_OPENCV)
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d flann video calib3d)
@@ -73,6 +83,25 @@ if(IFS_WITH_NANOFLANN)
   endif()
 endif()
 
+# ---- ifs::testing: header only, GoogleTest conformance suites for user policies (optional) ----
+# include/ifs/testing/*.hpp: one typed test suite per pipeline seam and for NeighbourIndex.
+# Built and exported (component `testing` of the package) only when GoogleTest is found.
+option(IFS_WITH_TESTING "Build ifs::testing (conformance suites) when GoogleTest is found" ON)
+set(IFS_HAVE_TESTING OFF)
+if(IFS_WITH_TESTING)
+  find_package(GTest QUIET)
+  if(TARGET GTest::gtest)
+    set(IFS_HAVE_TESTING ON)
+    add_library(ifs_testing INTERFACE)
+    add_library(ifs::testing ALIAS ifs_testing)
+    set_target_properties(ifs_testing PROPERTIES EXPORT_NAME testing)
+    target_link_libraries(ifs_testing INTERFACE ifs_core GTest::gtest)
+  else()
+    message(STATUS "ifs: GoogleTest not found, ifs::testing is not built")
+  endif()
+endif()
+# ---- end of ifs::testing ------------------------------------------------------------------
+
 # ---- ifs::openni2 (optional) ------------------------------------------------------------
 set(IFS_HAVE_OPENNI2 OFF)
 if(IFS_WITH_OPENNI2)
@@ -87,6 +116,13 @@ if(IFS_WITH_OPENNI2)
   else()
     message(STATUS "ifs: OpenNI2 not found, ifs::openni2 is not built")
   endif()
+endif()
+
+# ---- ifs::odometry: `ifs run` as a library (open_input, make_pipeline, run_odometry) ----------
+if(IFS_WITH_OPENCV AND IFS_WITH_FLANN)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(src/odometry)
+  list(APPEND IFS_EXPORTED_TARGETS ifs_odometry)
 endif()
 
 if(IFS_BUILD_CLI AND IFS_WITH_OPENCV)

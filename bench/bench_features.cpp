@@ -19,7 +19,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
 #include <ifs/core/frame.hpp>
 #include <ifs/flann/flann_matcher.hpp>
 #include <ifs/opencv/feature_extractor.hpp>

@@ -26,8 +26,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include <ifs/core/icp.hpp>
-#include <ifs/core/point_cloud.hpp>
+#include <ifs/registration/icp.hpp>
+#include <ifs/registration/point_cloud.hpp>
 #include <ifs/flann/flann_kdtree.hpp>
 #include <ifs/opencv/folder_sources.hpp>
 #ifdef IFS_BENCH_HAVE_NANOFLANN

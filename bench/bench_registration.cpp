@@ -37,9 +37,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/rgbd.hpp>
 
-#include <ifs/core/brute_force_matcher.hpp>
-#include <ifs/core/dense_registration.hpp>
-#include <ifs/core/icp.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/registration/dense.hpp>
+#include <ifs/registration/icp.hpp>
 #include <ifs/opencv/cv_adaptors.hpp>
 #include <ifs/opencv/feature_extractor.hpp>
 #include <ifs/opencv/folder_sources.hpp>
@@ -140,12 +140,12 @@ Register ifs_hybrid() {
   ifs::FeatureSettings fs;
   fs.compute_sharpness = false;  // the selector's business, not registration's
   using Extractor = ifs::WithDenseCloud<ifs::FeatureExtractor, ifs::GeneralizedIcp>;
-  auto ex = std::make_shared<Extractor>(Extractor{ifs::FeatureExtractor(fs), ifs::GeneralizedIcp{}});
+  auto ex = std::make_shared<Extractor>(Extractor{ifs::FeatureExtractor(fs), ifs::GeneralizedIcp{}, false});
   auto est = std::make_shared<ifs::DenseEstimator<ifs::GeneralizedIcp>>(ifs::GeneralizedIcp{}, ifs::RansacSvdEstimator{},
                                                                         ifs::DenseMode::kHybrid);
   const ifs::BruteForceMatcher bf;
   return [ex, est, bf](const Frame& o, const Frame& c) {
-    const ifs::FrameFeatures fo = ex->extract(o), fc = ex->extract(c);
+    const ifs::FrameData fo = ex->extract(o), fc = ex->extract(c);
     const auto t1 = Clock::now();
     const ifs::RigidResult r = est->estimate(ifs::lift_matches(fo, fc, bf.match(fo, fc)), fo, fc);
     return Outcome{r.T_origin_candidate, r.valid, seconds_since(t1), r.method};

@@ -2,6 +2,8 @@
 # Examples: each is a single file that shows one way to use ifs.
 #   oni_odometry     the pipeline with explicit policy types over an .oni file (needs ifs::openni2)
 #   custom_selector  a user's own selector, estimator, matcher and feature store over a folder
+#   table1_pipelines every configuration of plans/table1.json as a typed Pipeline<...>, checked
+#                    against make_pipeline of the same PipelineConfig
 function(ifs_add_example name)
   add_executable(ifs_example_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   set_target_properties(ifs_example_${name} PROPERTIES OUTPUT_NAME ${name}
@@ -11,6 +13,9 @@ function(ifs_add_example name)
 endfunction()
 
 ifs_add_example(custom_selector ifs::core ifs::opencv)
+if(TARGET ifs_odometry)
+  ifs_add_example(table1_pipelines ifs::odometry)
+endif()
 if(TARGET ifs_openni2)
   ifs_add_example(oni_odometry ifs::core ifs::opencv ifs::openni2)
 endif()

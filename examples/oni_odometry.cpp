@@ -14,13 +14,13 @@
 #include <memory>
 #include <string>
 
-#include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
 #include <ifs/core/error.hpp>
-#include <ifs/core/feature_store.hpp>
-#include <ifs/core/pipeline.hpp>
-#include <ifs/core/ransac.hpp>
-#include <ifs/core/selectors.hpp>
-#include <ifs/core/tum_io.hpp>
+#include <ifs/pipeline/feature_store.hpp>
+#include <ifs/pipeline/pipeline.hpp>
+#include <ifs/registration/ransac.hpp>
+#include <ifs/pipeline/selectors.hpp>
+#include <ifs/io/tum_io.hpp>
 #include <ifs/opencv/feature_extractor.hpp>
 #include <ifs/openni2/oni.hpp>
 

@@ -18,27 +18,63 @@ function(ifs_add_test_binary name dir)
 endfunction()
 
 ifs_add_test_binary(ifs_core_tests core ifs::core)
+ifs_add_test_binary(ifs_sim_tests sim ifs::sim)  # the synthetic hallway and the gait blur
+ifs_add_test_binary(ifs_io_tests io ifs::io)
 
-# Public headers compile as C++17 and, where the compiler has it, as C++20 (concepts on).
-file(GLOB_RECURSE IFS_CORE_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/ifs/core/*.hpp)
+# ---- public headers of the Eigen-only modules ------------------------------------------------
+# core, pipeline, registration, eval, io (its headers only: ifs::io's .cpp files may use more) and
+# sim, with their umbrellas include/ifs/<module>.hpp. They compile with ifs::core and ifs::sim
+# only: as C++17 one translation unit per header (each header is self-contained; linked into one
+# program, so a non-inline definition in a header fails the link), as C++20 all in one
+# (concepts on). tests/headers/check_headers.py checks, as ctests, that they include nothing but
+# the standard library, Eigen and each other (no OpenCV, FLANN, nanoflann, OpenNI2, nlohmann-json),
+# that no include/ifs header is in an include cycle, and that every umbrella is complete.
+set(IFS_EIGEN_ONLY_MODULES core pipeline registration eval io sim)
+set(IFS_EIGEN_ONLY_HEADERS "")
+foreach(m ${IFS_EIGEN_ONLY_MODULES})
+  file(GLOB hs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/ifs/${m}/*.hpp)
+  list(SORT hs)
+  list(APPEND IFS_EIGEN_ONLY_HEADERS ${hs})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/include/ifs/${m}.hpp)
+    list(APPEND IFS_EIGEN_ONLY_HEADERS ${PROJECT_SOURCE_DIR}/include/ifs/${m}.hpp)
+  endif()
+endforeach()
+set(cxx17_tus "")
+set(cxx20_content "")
+foreach(h ${IFS_EIGEN_ONLY_HEADERS})
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${h})
+  string(REPLACE "/" "__" stem ${rel})
+  string(REPLACE ".hpp" ".cpp" stem ${stem})
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers_cxx17/${stem})
+  file(GENERATE OUTPUT ${tu} CONTENT "#include <${rel}>\n")
+  list(APPEND cxx17_tus ${tu})
+  string(APPEND cxx20_content "#include <${rel}>\n")
+endforeach()
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers_cxx17_main.cpp CONTENT "int main() { return 0; }\n")
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers_cxx20.cpp CONTENT "${cxx20_content}int main() { return 0; }\n")
+add_executable(ifs_headers_cxx17 ${cxx17_tus} ${CMAKE_CURRENT_BINARY_DIR}/headers_cxx17_main.cpp)
+add_executable(ifs_headers_cxx20 ${CMAKE_CURRENT_BINARY_DIR}/headers_cxx20.cpp)
 foreach(std 17 20)
-  set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers_cxx${std}.cpp)
-  set(content "")
-  foreach(h ${IFS_CORE_HEADERS})
-    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${h})
-    string(APPEND content "#include <${rel}>\n")
-  endforeach()
-  string(APPEND content "int main() { return 0; }\n")
-  file(GENERATE OUTPUT ${tu} CONTENT "${content}")
-  add_executable(ifs_headers_cxx${std} ${tu})
-  target_link_libraries(ifs_headers_cxx${std} PRIVATE ifs::core)
+  target_link_libraries(ifs_headers_cxx${std} PRIVATE ifs::core ifs::sim)
   set_target_properties(ifs_headers_cxx${std} PROPERTIES CXX_STANDARD ${std} CXX_STANDARD_REQUIRED ON
                         CXX_EXTENSIONS OFF)
   ifs_target_warnings(ifs_headers_cxx${std})
+  add_test(NAME headers.compile_cxx${std} COMMAND ifs_headers_cxx${std})
 endforeach()
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.py)
+  add_test(NAME headers.eigen_only COMMAND ${check} eigen-only ${PROJECT_SOURCE_DIR}/include ${IFS_EIGEN_ONLY_MODULES})
+  add_test(NAME headers.no_cycles COMMAND ${check} no-cycles ${PROJECT_SOURCE_DIR}/include)
+  add_test(NAME headers.umbrellas_complete
+           COMMAND ${check} umbrellas ${PROJECT_SOURCE_DIR}/include ${IFS_EIGEN_ONLY_MODULES})
+else()
+  message(STATUS "ifs: no Python 3, the header checks headers.eigen_only/no_cycles/umbrellas_complete are off")
+endif()
+# ---- end of the public headers ---------------------------------------------------------------
 
 if(TARGET ifs_opencv)
-  ifs_add_test_binary(ifs_opencv_tests opencv ifs::opencv ${OpenCV_LIBS})
+  ifs_add_test_binary(ifs_opencv_tests opencv ifs::opencv ifs::sim ${OpenCV_LIBS})  # sim: GaitBlur on 7-Scenes
   if(TARGET ifs_opencv_tests AND TARGET ifs_flann)
     target_link_libraries(ifs_opencv_tests PRIVATE ifs::flann)  # FLANN vs brute force on real features
     target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_FLANN=1)
@@ -47,6 +83,10 @@ if(TARGET ifs_opencv)
     target_link_libraries(ifs_opencv_tests PRIVATE ifs::nanoflann)  # KD-tree conformance on real clouds
     target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_NANOFLANN=1)
   endif()
+endif()
+if(TARGET ifs_odometry)
+  find_package(nlohmann_json 3 REQUIRED)
+  ifs_add_test_binary(ifs_odometry_tests odometry ifs::odometry nlohmann_json::nlohmann_json)
 endif()
 if(TARGET ifs_openni2)
   ifs_add_test_binary(ifs_openni2_tests openni2 ifs::openni2 ifs::opencv PkgConfig::OPENNI2 ${OpenCV_LIBS})
@@ -61,6 +101,28 @@ if(TARGET ifs_cli)
     add_dependencies(ifs_cli_tests ifs_cli)
   endif()
 endif()
+
+# ---- conformance: every built-in policy enrolled in the ifs::testing suites ---------------
+# conformance/core: Eigen only; conformance/opencv: the OpenCV, FLANN and nanoflann policies,
+# the folder sources on the real data and the examples' own policies.
+if(TARGET ifs_testing)
+  ifs_add_test_binary(ifs_conformance_core_tests conformance/core ifs::testing)
+  if(TARGET ifs_opencv)
+    ifs_add_test_binary(ifs_conformance_opencv_tests conformance/opencv ifs::testing ifs::opencv ${OpenCV_LIBS})
+    if(TARGET ifs_conformance_opencv_tests)
+      target_include_directories(ifs_conformance_opencv_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+      if(TARGET ifs_flann)
+        target_link_libraries(ifs_conformance_opencv_tests PRIVATE ifs::flann)
+        target_compile_definitions(ifs_conformance_opencv_tests PRIVATE IFS_TEST_HAVE_FLANN=1)
+      endif()
+      if(TARGET ifs_nanoflann)
+        target_link_libraries(ifs_conformance_opencv_tests PRIVATE ifs::nanoflann)
+        target_compile_definitions(ifs_conformance_opencv_tests PRIVATE IFS_TEST_HAVE_NANOFLANN=1)
+      endif()
+    endif()
+  endif()
+endif()
+# ---- end of conformance ---------------------------------------------------------------------
 
 # ---- packaging: two tiny consumer projects -----------------------------------------------
 if(IFS_INSTALL)
@@ -84,6 +146,6 @@ add_test(NAME package.add_subdirectory
                  --test-command consumer_add_subdirectory)
 
 # ---- examples on the real data, checked by a small trajectory checker ---------------------
-if(TARGET ifs_example_custom_selector OR TARGET ifs_example_oni_odometry)
+if(TARGET ifs_example_custom_selector OR TARGET ifs_example_oni_odometry OR TARGET ifs_example_table1_pipelines)
   add_subdirectory(examples)
 endif()

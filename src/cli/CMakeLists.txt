@@ -5,7 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 file(GLOB IFS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(ifs_cli ${IFS_CLI_SOURCES})
 set_target_properties(ifs_cli PROPERTIES OUTPUT_NAME ifs RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(ifs_cli PRIVATE ifs::core ifs::opencv ifs::flann CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(ifs_cli PRIVATE ifs::core ifs::sim ifs::io ifs::odometry ifs::opencv ifs::flann CLI11::CLI11 nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS})
 target_include_directories(ifs_cli PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(IFS_HAVE_OPENNI2)

@@ -24,8 +24,9 @@
 #include <nlohmann/json.hpp>
 
 #include <ifs/core/error.hpp>
-#include <ifs/core/metrics.hpp>
-#include <ifs/core/tum_io.hpp>
+#include <ifs/eval/coverage.hpp>
+#include <ifs/eval/metrics.hpp>
+#include <ifs/io/run_record.hpp>
 
 #include "commands.hpp"
 #include "source_options.hpp"
@@ -56,22 +57,37 @@ struct CompareArgs {
   bool map = false;
 };
 
+/// A run's numbers the tables print; NaN ("-") where the run failed or has no ATE.
+struct Figures {
+  double ate_rmse_m = NAN, frames = NAN, keyframes = NAN, segments = NAN, breaks = NAN, longest_segment = NAN;
+  double total_s = NAN, decode_s = NAN, features_s = NAN, matching_s = NAN, ransac_s = NAN, selection_s = NAN,
+         fps = NAN;
+};
+
+Figures figures_of(const RunRecord& x) {
+  Figures f;
+  if (x.ate) f.ate_rmse_m = x.ate->rmse_m;
+  const RunCounts& n = x.summary.counts;
+  f.frames = double(n.frames), f.keyframes = double(n.keyframes), f.segments = double(n.segments);
+  f.breaks = double(n.tracking_breaks), f.longest_segment = x.summary.longest_segment_fraction;
+  f.total_s = x.total_s, f.decode_s = x.decode_s, f.features_s = x.stages.features_s;
+  f.matching_s = x.stages.matching_s, f.ransac_s = x.stages.ransac_s, f.selection_s = x.stages.selection_s;
+  f.fps = x.summary.fps;
+  return f;
+}
+
 struct RunRow {
   std::string input, input_name, method;
   bool ok = false;
   std::string error;
-  json run;  ///< the run's run.json
+  std::optional<RunRecord> rec;  ///< the run's folder, read back (when ok)
+  Figures fig;
   double wall_s = 0, cpu_s = 0, peak_rss_mb = 0;
   std::optional<double> rpe_m_per_s, rpe_deg_per_s;
   std::optional<double> coverage;  ///< ground-truth path of the longest segment / of the whole run
   std::optional<double> consistent;  ///< the same for the longest consistent stretch (kConsistentStep*)
   fs::path dir;
 };
-
-// A step between successive keyframes that is off the ground truth's by more than this breaks the
-// model as visibly as a tracking break does (a texture matched one period off: 0.6-3 m).
-constexpr double kConsistentStepM = 0.25;
-constexpr double kConsistentStepDeg = 5.0;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -180,15 +196,6 @@ void run_child(RunRow& row, const std::vector<std::string>& args) {
   }
 }
 
-double jnum(const json& j, std::initializer_list<const char*> path, double fallback = NAN) {
-  const json* p = &j;
-  for (const char* k : path) {
-    if (!p->is_object() || !p->contains(k)) return fallback;
-    p = &(*p)[k];
-  }
-  return p->is_number() ? p->get<double>() : fallback;
-}
-
 std::string fmt(double v, int digits = 3) {
   if (std::isnan(v)) return "-";
   std::ostringstream s;
@@ -229,72 +236,55 @@ std::vector<std::pair<double, double>> oblique(const Trajectory& t) {
   return v;
 }
 
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::string cur;
-    for (char c : line) {
-      if (c == ',') f.push_back(cur), cur.clear();
-      else cur.push_back(c);
-    }
-    f.push_back(cur);
-    rows.push_back(std::move(f));
-  }
-  return rows;
-}
-
 // The first paper's Figure 4 (a window's inlier histogram, local maxima, the chosen frame) and
-// Figure 3 (inliers over time, selected frames marked), from one IFS run's CSV files.
-std::string ifs_figures(const RunRow& r) {
+// Figure 3 (inliers over time, selected frames marked), from one IFS run's windows and frames.
+std::string ifs_figures(const RunRecord& rec) {
   std::string html;
-  const auto windows = read_csv(r.dir / "windows.csv");
+  const std::vector<WindowRecord>& windows = rec.windows;
+  const auto furthest = [](const WindowRecord& w) {
+    return w.selection.rule == Selection::Rule::kFurthestMaximum;
+  };
   std::vector<std::size_t> picks;
   for (std::size_t i = 0; i < windows.size() && picks.size() < 3; ++i)
-    if (windows[i].size() >= 6 && windows[i][3] == "furthest-maximum" && (picks.empty() || i >= picks.back() + windows.size() / 4))
-      picks.push_back(i);
-  // Verification: candidates no witness confirmed (the `checks` column: frame@witness:m:deg:
-  // agreed|rejected, or frame:unregistered). Show one window where that happened too.
-  auto passed_over = [&](const std::vector<std::string>& w) {
-    std::vector<std::string> out;
-    if (w.size() < 7) return out;
-    std::stringstream cs(w[6]);
-    for (std::string x; std::getline(cs, x, ';');)
-      if (x.find("agreed") == std::string::npos) out.push_back(x.substr(0, x.find_first_of("@:")));
+    if (furthest(windows[i]) && (picks.empty() || i >= picks.back() + windows.size() / 4)) picks.push_back(i);
+  // Verification: candidates no witness confirmed (rejected, or registered to none of the
+  // witnesses tried). Show one window where that happened too.
+  auto passed_over = [](const WindowRecord& w) {
+    std::vector<std::size_t> out;
+    for (const auto& c : w.selection.checks)
+      if (!(c.registered && c.agreed)) out.push_back(w.frame_indices[c.candidate]);
     return out;
   };
   auto shows_rejection = [&](std::size_t i) {
-    return windows[i][3] == "furthest-maximum" && !passed_over(windows[i]).empty();
+    return furthest(windows[i]) && !passed_over(windows[i]).empty();
   };
   if (std::none_of(picks.begin(), picks.end(), shows_rejection))
     for (std::size_t i = 0; i < windows.size(); ++i)
-      if (windows[i].size() >= 4 && shows_rejection(i)) {
+      if (shows_rejection(i)) {
         picks.push_back(i);
         break;
       }
+  const auto contains = [](const std::vector<std::size_t>& v, std::size_t x) {
+    return std::find(v.begin(), v.end(), x) != v.end();
+  };
   for (std::size_t wi : picks) {
-    const auto& w = windows[wi];
+    const WindowRecord& w = windows[wi];
     std::vector<std::pair<double, double>> all, maxima, chosen, rejected;
-    std::vector<std::string> lm;
-    std::stringstream ls(w[4]);
-    for (std::string x; std::getline(ls, x, ';');) lm.push_back(x);
-    const std::vector<std::string> unconfirmed = passed_over(w);
-    std::stringstream hs(w[5]);
-    for (std::string x; std::getline(hs, x, ';');) {
-      const auto c = x.find(':');
-      const std::string fi = x.substr(0, c);
-      const double v = std::max(0.0, std::stod(x.substr(c + 1)));
-      const double f = std::stod(fi);
-      if (fi == w[2]) chosen.emplace_back(f, v);
-      else if (std::find(unconfirmed.begin(), unconfirmed.end(), fi) != unconfirmed.end()) rejected.emplace_back(f, v);
-      else if (std::find(lm.begin(), lm.end(), fi) != lm.end()) maxima.emplace_back(f, v);
+    std::vector<std::size_t> lm;
+    for (std::size_t m : w.selection.local_maxima) lm.push_back(w.frame_indices[m]);
+    const std::vector<std::size_t> unconfirmed = passed_over(w);
+    for (std::size_t k = 0; k < w.frame_indices.size(); ++k) {
+      const std::size_t fi = w.frame_indices[k];
+      const double v = std::max(0.0, double(w.inliers[k]));
+      const double f = double(fi);
+      if (w.chosen_frame_index == fi) chosen.emplace_back(f, v);
+      else if (contains(unconfirmed, fi)) rejected.emplace_back(f, v);
+      else if (contains(lm, fi)) maxima.emplace_back(f, v);
       else all.emplace_back(f, v);
     }
-    SvgPlot p(520, 260, "Window of origin " + w[0] + ": inlier histogram (Fig. 4)", "frame", "inliers");
-    p.fit({all, maxima, chosen, rejected, {{std::stod(w[0]), 0.0}}});
+    const std::string origin = std::to_string(w.origin_frame_index);
+    SvgPlot p(520, 260, "Window of origin " + origin + ": inlier histogram (Fig. 4)", "frame", "inliers");
+    p.fit({all, maxima, chosen, rejected, {{double(w.origin_frame_index), 0.0}}});
     double step = 1.0;
     if (all.size() + maxima.size() + chosen.size() + rejected.size() > 1) {
       std::vector<double> xs;
@@ -307,16 +297,14 @@ std::string ifs_figures(const RunRow& r) {
     p.bars(maxima, 0.8 * step, "#d62728", "local maxima");
     if (!rejected.empty()) p.bars(rejected, 0.8 * step, "#ff7f0e", "not confirmed by a witness");
     p.bars(chosen, 0.8 * step, "#2ca02c", "chosen (furthest above threshold, confirmed)");
-    p.hline(std::stod(w[1]), "#555", "threshold " + w[1]);
+    p.hline(w.selection.threshold, "#555", "threshold " + fmt(w.selection.threshold, 3));
     html += p.str();
   }
-  const auto frames = read_csv(r.dir / "frames.csv");
   std::vector<std::pair<double, double>> inl, sel;
-  for (const auto& f : frames) {
-    if (f.size() < 5) continue;
-    const double idx = std::stod(f[0]), n = std::stod(f[2]);
+  for (const FrameRecord& f : rec.frames) {
+    const double idx = double(f.frame_index), n = double(f.inliers);
     if (n >= 0) inl.emplace_back(idx, n);
-    if (f[4] == "1") sel.emplace_back(idx, std::max(0.0, n));
+    if (f.selected) sel.emplace_back(idx, std::max(0.0, n));
   }
   SvgPlot p(1040, 260, "Inliers to the current origin over time, selected frames marked (Fig. 3)", "frame", "inliers");
   p.fit({inl, sel});
@@ -345,12 +333,12 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
        "<th>wall [s]</th><th>CPU [s]</th><th>CPU load</th><th>peak RSS [MB]</th><th>status</th></tr>\n";
   for (const auto& r : rows) {
     h << "<tr><td class=\"l\">" << html_escape(r.input_name) << "</td><td class=\"l\">" << html_escape(r.method) << "</td>";
-    h << "<td>" << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << "</td><td>" << fmt(r.rpe_m_per_s.value_or(NAN), 4)
+    h << "<td>" << fmt(r.fig.ate_rmse_m, 4) << "</td><td>" << fmt(r.rpe_m_per_s.value_or(NAN), 4)
       << "</td><td>" << fmt(r.rpe_deg_per_s.value_or(NAN), 2) << "</td><td>" << fmt(100 * r.coverage.value_or(NAN), 1)
-      << "%</td><td>" << fmt(100 * r.consistent.value_or(NAN), 1) << "%</td><td>" << fmt(jnum(r.run, {"counts", "frames"}), 0)
-      << "</td><td>" << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << "</td><td>"
-      << fmt(jnum(r.run, {"counts", "segments"}), 0) << "</td><td>"
-      << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "%</td><td>" << fmt(r.wall_s, 2) << "</td><td>"
+      << "%</td><td>" << fmt(100 * r.consistent.value_or(NAN), 1) << "%</td><td>" << fmt(r.fig.frames, 0)
+      << "</td><td>" << fmt(r.fig.keyframes, 0) << "</td><td>"
+      << fmt(r.fig.segments, 0) << "</td><td>"
+      << fmt(100 * r.fig.longest_segment, 1) << "%</td><td>" << fmt(r.wall_s, 2) << "</td><td>"
       << fmt(r.cpu_s, 2) << "</td><td>" << fmt(r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN, 0) << "%</td><td>"
       << fmt(r.peak_rss_mb, 0) << "</td><td class=\"l" << (r.ok ? "" : " err") << "\">"
       << (r.ok ? "ok" : html_escape(r.error)) << "</td></tr>\n";
@@ -364,8 +352,9 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
   for (const auto& r : rows) {
     if (!r.ok) continue;
     h << "<tr><td class=\"l\">" << html_escape(r.input_name) << "</td><td class=\"l\">" << html_escape(r.method) << "</td>";
-    for (const char* k : {"total_s", "decode_s", "features_s", "matching_s", "ransac_s", "selection_s", "fps"})
-      h << "<td>" << fmt(jnum(r.run, {"times", k}), 2) << "</td>";
+    const Figures& f = r.fig;
+    for (double v : {f.total_s, f.decode_s, f.features_s, f.matching_s, f.ransac_s, f.selection_s, f.fps})
+      h << "<td>" << fmt(v, 2) << "</td>";
     h << "</tr>\n";
   }
   h << "</table>\n";
@@ -378,8 +367,7 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
     for (const auto& r : rows) {
       if (r.input != in || !r.ok || !gt) continue;
       try {
-        const Trajectory est = read_tum((r.dir / "trajectory.tum").string());
-        const ApeResult ape = absolute_pose_error(*gt, est);
+        const ApeResult ape = absolute_pose_error(*gt, r.rec->trajectory);
         Series s;
         s.label = r.method;
         for (std::size_t k = 0; k < ape.data.est_aligned.size(); ++k) {
@@ -430,8 +418,8 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
       h << "<p>No ground truth, or no method produced a trajectory: no trajectory plots.</p>\n";
     }
     for (const auto& r : rows)
-      if (r.input == in && r.ok && r.run.contains("parameters") && r.run["parameters"].value("selector", "") == "ifs") {
-        h << "<h3>IFS: " << html_escape(r.method) << "</h3>\n" << ifs_figures(r);
+      if (r.input == in && r.ok && r.rec->selector == "ifs") {
+        h << "<h3>IFS: " << html_escape(r.method) << "</h3>\n" << ifs_figures(*r.rec);
         break;
       }
   }
@@ -441,68 +429,41 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
   if (!out) throw InputError(path.string(), "write failed");
 }
 
-double gt_path_between(const Trajectory& gt, double t0, double t1) {
-  double len = 0.0;
-  for (std::size_t i = 1; i < gt.size(); ++i)
-    if (gt[i - 1].timestamp_s >= t0 - 1e-6 && gt[i].timestamp_s <= t1 + 1e-6)
-      len += (gt[i].T_world_camera.translation() - gt[i - 1].T_world_camera.translation()).norm();
-  return len;
-}
-
-// The frames the run read (its frames.csv): frame index -> timestamp, and the ground-truth path
-// between the first and the last of them, the denominator of the coverages.
-struct RunSpan {
+// The frames the run read (its frames.csv): frame index -> timestamp; the coverages are shares
+// of the ground-truth path between the first and the last of them.
+std::map<std::size_t, double> frame_times(const RunRecord& rec) {
   std::map<std::size_t, double> t_of;
-  double gt_path_m = 0.0;
-};
-
-RunSpan run_span(const RunRow& r, const Trajectory& gt) {
-  RunSpan span;
-  for (const auto& f : read_csv(r.dir / "frames.csv"))
-    if (f.size() >= 2) span.t_of[std::stoul(f[0])] = std::stod(f[1]);
-  if (span.t_of.size() >= 2)
-    span.gt_path_m = gt_path_between(gt, span.t_of.begin()->second, span.t_of.rbegin()->second);
-  return span;
+  for (const auto& f : rec.frames) t_of[f.frame_index] = f.timestamp_s;
+  return t_of;
 }
 
 // The fraction of the ground-truth path (over the frames the run read) that its longest
 // segment spans: how much of the route one consistent model covers.
-std::optional<double> coverage_of(const RunRow& r, const RunSpan& span, const Trajectory& gt) {
-  if (span.t_of.size() < 2 || !r.run.contains("segments") || !(span.gt_path_m > 0.0)) return std::nullopt;
-  const auto& t_of = span.t_of;
-  double best = 0.0;
-  for (const auto& seg : r.run["segments"]) {
-    const auto a = t_of.find(seg.value("first_frame", std::size_t(0))), b = t_of.find(seg.value("last_frame", std::size_t(0)));
-    if (a == t_of.end() || b == t_of.end()) continue;
-    best = std::max(best, gt_path_between(gt, a->second, b->second));
+std::optional<double> coverage_of(const RunRecord& rec, const std::map<std::size_t, double>& t_of,
+                                  const Trajectory& gt) {
+  if (t_of.size() < 2) return std::nullopt;
+  std::vector<TimeSpan> segments;
+  for (const auto& seg : rec.summary.segments) {
+    const auto a = t_of.find(seg.first_frame), b = t_of.find(seg.last_frame);
+    if (a != t_of.end() && b != t_of.end()) segments.push_back({a->second, b->second});
   }
-  return std::min(1.0, best / span.gt_path_m);
+  return coverage(gt, {t_of.begin()->second, t_of.rbegin()->second}, segments);
 }
 
 // The fraction of the ground-truth path (over the frames the run read) that its longest
 // consistent stretch spans (longest_consistent_stretch over the keyframes).
-std::optional<double> consistent_coverage_of(const RunRow& r, const RunSpan& span, const Trajectory& gt,
-                                             const Trajectory& est) {
-  if (span.t_of.size() < 2 || !(span.gt_path_m > 0.0)) return std::nullopt;
+std::optional<double> consistent_coverage_of(const RunRecord& rec, const std::map<std::size_t, double>& t_of,
+                                             const Trajectory& gt) {
+  if (t_of.size() < 2) return std::nullopt;
   std::map<long long, int> segment_at;  // keyframe timestamp [us] -> segment
-  std::ifstream kf(r.dir / "keyframes.txt");
-  std::string line;
-  while (std::getline(kf, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream in(line);
-    long long frame = 0;
-    double t = 0.0;
-    int segment = 0;
-    if (in >> frame >> t >> segment) segment_at[std::llround(t * 1e6)] = segment;
-  }
+  for (const auto& k : rec.keyframes) segment_at[std::llround(k.timestamp_s * 1e6)] = k.segment;
   std::vector<int> segment_of;
-  for (const auto& p : est) {
+  for (const auto& p : rec.trajectory) {
     const auto it = segment_at.find(std::llround(p.timestamp_s * 1e6));
     if (it == segment_at.end()) return std::nullopt;  // keyframes.txt and trajectory.tum disagree
     segment_of.push_back(it->second);
   }
-  const ConsistentStretch c = longest_consistent_stretch(gt, est, segment_of, kConsistentStepM, kConsistentStepDeg);
-  return c.keyframes < 2 ? 0.0 : std::min(1.0, gt_path_between(gt, c.first_s, c.last_s) / span.gt_path_m);
+  return consistent_coverage(gt, {t_of.begin()->second, t_of.rbegin()->second}, rec.trajectory, segment_of);
 }
 
 void run_compare(const CompareArgs& a) {
@@ -540,37 +501,29 @@ void run_compare(const CompareArgs& a) {
       for (const auto& x : m.args) args.push_back(x);
       run_child(r, args);
       if (r.ok) {
-        std::ifstream js(r.dir / "run.json");
         try {
-          r.run = json::parse(js);
-        } catch (const json::exception&) {
+          r.rec = read_run_record(r.dir.string());
+          r.fig = figures_of(*r.rec);
+        } catch (const InputError& e) {
           r.ok = false;
-          r.error = "run.json unreadable";
+          r.error = e.what();
         }
       }
       if (r.ok && gts[in]) {
         const Trajectory& gt = *gts[in];
-        const RunSpan span = run_span(r, gt);
-        r.coverage = coverage_of(r, span, gt);
-        std::optional<Trajectory> est;
+        const auto t_of = frame_times(*r.rec);
+        r.coverage = coverage_of(*r.rec, t_of, gt);
         try {
-          est = read_tum((r.dir / "trajectory.tum").string());
+          RpeOptions o;
+          o.delta = 1.0;
+          o.unit = DeltaUnit::kSeconds;
+          const RpeResult rpe = relative_pose_error(gt, r.rec->trajectory, o);
+          r.rpe_m_per_s = rpe.translation.rmse;
+          r.rpe_deg_per_s = rpe.rotation_deg.rmse;
         } catch (const std::exception&) {
-          // an unreadable trajectory: no RPE, no consistent coverage
+          // too few keyframes a second apart: no RPE
         }
-        if (est) {
-          try {
-            RpeOptions o;
-            o.delta = 1.0;
-            o.unit = DeltaUnit::kSeconds;
-            const RpeResult rpe = relative_pose_error(gt, *est, o);
-            r.rpe_m_per_s = rpe.translation.rmse;
-            r.rpe_deg_per_s = rpe.rotation_deg.rmse;
-          } catch (const std::exception&) {
-            // too few keyframes a second apart: no RPE
-          }
-          r.consistent = consistent_coverage_of(r, span, gt, *est);
-        }
+        r.consistent = consistent_coverage_of(*r.rec, t_of, gt);
       }
       rows.push_back(std::move(r));
       progress.update(++done);
@@ -593,37 +546,35 @@ void run_compare(const CompareArgs& a) {
     json j = {{"input", r.input},   {"method", r.method},           {"ok", r.ok},
               {"error", r.error},   {"wall_s", r.wall_s},           {"cpu_s", r.cpu_s},
               {"cpu_load_pct", load}, {"peak_rss_mb", r.peak_rss_mb}, {"run_dir", r.dir.string()}};
-    j["ate_rmse_m"] = r.run.contains("ate") ? r.run["ate"]["rmse_m"] : json(nullptr);
+    j["ate_rmse_m"] = r.rec && r.rec->ate ? json(r.rec->ate->rmse_m) : json(nullptr);
     j["rpe_m_per_s"] = r.rpe_m_per_s ? json(*r.rpe_m_per_s) : json(nullptr);
     j["rpe_deg_per_s"] = r.rpe_deg_per_s ? json(*r.rpe_deg_per_s) : json(nullptr);
     j["coverage"] = r.coverage ? json(*r.coverage) : json(nullptr);
     j["consistent_coverage"] = r.consistent ? json(*r.consistent) : json(nullptr);
-    if (r.ok) {
-      j["counts"] = r.run["counts"];
-      j["times"] = r.run["times"];
-      j["longest_segment_fraction"] = r.run["longest_segment_fraction"];
-      j["parameters"] = r.run["parameters"];
+    if (r.ok) {  // as the run's run.json has them
+      const json run = json::parse(run_json_text(*r.rec));
+      for (const char* k : {"counts", "times", "longest_segment_fraction", "parameters"}) j[k] = run[k];
     }
     all.push_back(j);
     std::string err = r.error;
     std::replace(err.begin(), err.end(), ',', ';');
     csv << r.input_name << ',' << r.method << ',' << (r.ok ? "ok" : "failed") << ','
-        << fmt(jnum(r.run, {"ate", "rmse_m"}), 6) << ',' << fmt(r.rpe_m_per_s.value_or(NAN), 6) << ','
+        << fmt(r.fig.ate_rmse_m, 6) << ',' << fmt(r.rpe_m_per_s.value_or(NAN), 6) << ','
         << fmt(r.rpe_deg_per_s.value_or(NAN), 4) << ',' << fmt(r.coverage.value_or(NAN), 4) << ','
         << fmt(r.consistent.value_or(NAN), 4) << ','
-        << fmt(jnum(r.run, {"counts", "frames"}), 0) << ','
-        << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << ',' << fmt(jnum(r.run, {"counts", "segments"}), 0) << ','
-        << fmt(jnum(r.run, {"counts", "tracking_breaks"}), 0) << ',' << fmt(jnum(r.run, {"longest_segment_fraction"}), 4)
+        << fmt(r.fig.frames, 0) << ','
+        << fmt(r.fig.keyframes, 0) << ',' << fmt(r.fig.segments, 0) << ','
+        << fmt(r.fig.breaks, 0) << ',' << fmt(r.fig.longest_segment, 4)
         << ',' << fmt(r.wall_s, 3) << ',' << fmt(r.cpu_s, 3) << ',' << fmt(load, 1) << ',' << fmt(r.peak_rss_mb, 1);
-    for (const char* k : {"decode_s", "features_s", "matching_s", "ransac_s", "selection_s"})
-      csv << ',' << fmt(jnum(r.run, {"times", k}), 3);
+    for (double v : {r.fig.decode_s, r.fig.features_s, r.fig.matching_s, r.fig.ransac_s, r.fig.selection_s})
+      csv << ',' << fmt(v, 3);
     csv << ',' << err << '\n';
-    md << "| " << r.input_name << " | " << r.method << " | " << fmt(jnum(r.run, {"ate", "rmse_m"}), 4) << " | "
+    md << "| " << r.input_name << " | " << r.method << " | " << fmt(r.fig.ate_rmse_m, 4) << " | "
        << fmt(r.rpe_m_per_s.value_or(NAN), 4) << " | " << fmt(100 * r.coverage.value_or(NAN), 1) << "% | "
        << fmt(100 * r.consistent.value_or(NAN), 1) << "% | "
-       << fmt(jnum(r.run, {"counts", "frames"}), 0) << " | "
-       << fmt(jnum(r.run, {"counts", "keyframes"}), 0) << " | " << fmt(jnum(r.run, {"counts", "segments"}), 0) << " | "
-       << fmt(100 * jnum(r.run, {"longest_segment_fraction"}), 1) << "% | " << fmt(r.wall_s, 2) << " | "
+       << fmt(r.fig.frames, 0) << " | "
+       << fmt(r.fig.keyframes, 0) << " | " << fmt(r.fig.segments, 0) << " | "
+       << fmt(100 * r.fig.longest_segment, 1) << "% | " << fmt(r.wall_s, 2) << " | "
        << fmt(r.cpu_s, 2) << " | " << fmt(load, 0) << "% | " << fmt(r.peak_rss_mb, 0) << " | "
        << (r.ok ? std::string("ok") : "failed: " + r.error) << " |\n";
   }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // `ifs eval ape|rpe GT EST` and `ifs eval waypoints WAYPOINTS EST`: trajectory metrics
-// (definitions in ifs/core/metrics.hpp).
+// (definitions in ifs/eval/metrics.hpp).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -24,9 +24,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
-#include <ifs/core/metrics.hpp>
-#include <ifs/core/redwood_log.hpp>
-#include <ifs/core/tum_io.hpp>
+#include <ifs/eval/metrics.hpp>
+#include <ifs/io/line_reader.hpp>
+#include <ifs/io/redwood_log.hpp>
+#include <ifs/io/tum_io.hpp>
 
 #include "commands.hpp"
 #include "svg_plot.hpp"
@@ -334,12 +335,9 @@ std::vector<Waypoint> read_waypoints(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open waypoint file");
   std::vector<Waypoint> w;
-  std::string line;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+  LineReader lines(in);
+  for (std::string line; lines.next(line);) {
+    const std::size_t lineno = lines.line_number();
     const auto f = detail::split_fields(line);
     if (f.size() != 4) throw InputError(path, "expected 'frame_index x y z', found " + std::to_string(f.size()) + " fields", lineno);
     double v[4];

@@ -11,7 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <ifs/core/frame_source.hpp>
+#include <ifs/pipeline/frame_source.hpp>
 
 #include "commands.hpp"
 #include "source_options.hpp"

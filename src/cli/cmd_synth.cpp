@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // `ifs synth hallway --out DIR`: the IFS paper's canine hallway benchmark, rendered with exact
-// ground truth as a TUM RGB-D folder (see ifs/core/hallway.hpp for the model).
+// ground truth as a TUM RGB-D folder (see ifs/sim/hallway.hpp for the model).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -25,8 +25,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
-#include <ifs/core/hallway.hpp>
-#include <ifs/core/tum_io.hpp>
+#include <ifs/sim/hallway.hpp>
+#include <ifs/io/tum_io.hpp>
 
 #include "commands.hpp"
 #include "source_options.hpp"

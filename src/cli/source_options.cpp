@@ -5,26 +5,11 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <sstream>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include <ifs/core/decorators.hpp>
-#include <ifs/core/error.hpp>
-#include <ifs/core/gait_blur.hpp>
-#include <ifs/opencv/depth_filters.hpp>
-#include <ifs/opencv/folder_sources.hpp>
-#ifdef IFS_HAVE_OPENNI2
-#include <ifs/openni2/oni.hpp>
-#endif
 
 namespace ifs::cli {
-
-namespace fs = std::filesystem;
 
 void add_source_options(CLI::App& cmd, SourceOptions& o) {
   cmd.add_option("--first", o.first, "First frame to use (0-based position in the sequence)")
@@ -61,101 +46,6 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
                  "midway. Without a value: 1.5 Hz, 40 px; or FREQ_HZ,MAX_BLUR_PX")
       ->expected(0, 1)
       ->group("Input");
-}
-
-namespace {
-
-std::optional<PinholeIntrinsics> parse_intrinsics(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  if (auto k = tum_intrinsics(s)) return k;
-  std::string text = s;
-  if (fs::is_regular_file(s)) {
-    std::ifstream in(s);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
-  }
-  for (char& c : text)
-    if (c == ',') c = ' ';
-  std::istringstream in(text);
-  std::vector<double> v;
-  double x;
-  while (in >> x) v.push_back(x);
-  if (!in.eof() || v.size() != 4)
-    throw InvalidArgument("--intrinsics '" + s + "': expected fx,fy,cx,cy, a TUM camera name or a file with 4 numbers");
-  PinholeIntrinsics k;
-  k.fx = v[0];
-  k.fy = v[1];
-  k.cx = v[2];
-  k.cy = v[3];
-  return k;  // width and height come from the images
-}
-
-bool has_extension(const std::string& path, const std::string& ext) {
-  std::string e = fs::path(path).extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e == ext;
-}
-
-}  // namespace
-
-std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceOptions& o) {
-  std::error_code ec;
-  const auto st = fs::status(input, ec);
-  if (ec || !fs::exists(st)) throw InputError(input, "no such file or folder");
-
-  std::unique_ptr<FrameSource> src;
-  if (fs::is_directory(st)) {
-    FolderOptions fo;
-    fo.intrinsics = parse_intrinsics(o.intrinsics);
-    fo.fps = o.fps;
-    fo.depth_scale = o.depth_scale;
-    if (o.color_intrinsics == "registered")
-      fo.color_intrinsics = PinholeIntrinsics{};
-    else if (!o.color_intrinsics.empty())
-      fo.color_intrinsics = parse_intrinsics(o.color_intrinsics);
-    src = open_folder(input, fo);
-  } else if (has_extension(input, ".oni")) {
-#ifdef IFS_HAVE_OPENNI2
-    OniOptions oo;
-    oo.intrinsics = parse_intrinsics(o.intrinsics);
-    src = open_oni(input, oo);
-#else
-    throw InputError(input, "this ifs was built without OpenNI2, so it cannot read .oni files");
-#endif
-  } else {
-    throw InputError(input, "not a data-set folder or an .oni file");
-  }
-
-  if (o.first != 0 || o.last || o.stride != 1) {
-    RangeOptions r;
-    r.first = o.first;
-    r.last = o.last.value_or(std::numeric_limits<std::size_t>::max());
-    r.stride = o.stride;
-    src = std::make_unique<RangeSource>(std::move(src), r);
-  }
-  if (o.gait_blur) {
-    GaitBlurSettings g;
-    if (!o.gait_blur->empty()) {
-      std::string t = *o.gait_blur;
-      for (char& c : t)
-        if (c == ',') c = ' ';
-      std::istringstream in(t);
-      if (!(in >> g.frequency_hz >> g.max_blur_px) || !(in >> std::ws).eof())
-        throw InvalidArgument("--gait-blur '" + *o.gait_blur + "': expected FREQ_HZ,MAX_BLUR_PX (e.g. 1,24)");
-    }
-    src = std::make_unique<GaitBlurSource>(std::move(src), g);
-  }
-  if (o.depth_filter != "none") {
-    DepthFilterSettings f;
-    f.kind = parse_depth_filter(o.depth_filter);
-    src = std::make_unique<DepthFilterSource>(std::move(src), f);
-  }
-  if (o.min_depth_m || o.max_depth_m) {
-    src = std::make_unique<DepthRangeSource>(std::move(src), o.min_depth_m.value_or(0.0),
-                                             o.max_depth_m.value_or(std::numeric_limits<double>::max()));
-  }
-  return src;
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }

@@ -13,7 +13,7 @@
 #include <flann/util/result_set.h>
 
 #include <ifs/core/error.hpp>
-#include <ifs/core/point_cloud.hpp>
+#include <ifs/registration/point_cloud.hpp>
 
 namespace ifs {
 

@@ -22,9 +22,10 @@
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/pose.hpp>
-#include <ifs/core/redwood_log.hpp>
-#include <ifs/core/tum_io.hpp>
-#include <ifs/core/tum_lists.hpp>
+#include <ifs/io/line_reader.hpp>
+#include <ifs/io/redwood_log.hpp>
+#include <ifs/io/tum_io.hpp>
+#include <ifs/io/tum_lists.hpp>
 #include <ifs/opencv/cv_adaptors.hpp>
 
 namespace ifs {
@@ -128,14 +129,12 @@ void check_k(const PinholeIntrinsics& k, const std::string& path) {
 std::vector<double> read_numbers(const std::string& path) {
   const std::string text = read_text(path);
   std::istringstream in(text);
-  std::string line;
   std::vector<double> v;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
+  LineReader lines(in, LineReader::Comments::kKeep);
+  for (std::string line; lines.next(line);) {
     for (const std::string& f : detail::split_fields(line)) {
       double x = 0.0;
-      if (!detail::parse_double(f, x)) throw InputError(path, "not a number: '" + f + "'", lineno);
+      if (!detail::parse_double(f, x)) throw InputError(path, "not a number: '" + f + "'", lines.line_number());
       v.push_back(x);
     }
   }
@@ -265,13 +264,10 @@ std::optional<PinholeIntrinsics> folder_intrinsics_file(const fs::path& folder) 
 std::vector<Pose> read_pose_lines(const std::string& path) {
   const std::string text = read_text(path);
   std::istringstream in(text);
-  std::string line;
   std::vector<Pose> poses;
-  std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+  LineReader lines(in);
+  for (std::string line; lines.next(line);) {
+    const std::size_t lineno = lines.line_number();
     const auto f = detail::split_fields(line);
     if (f.size() != 7)
       throw InputError(path, "expected 7 fields 'tx ty tz qx qy qz qw', found " + std::to_string(f.size()),

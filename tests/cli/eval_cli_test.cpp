@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <ifs/core/redwood_log.hpp>
-#include <ifs/core/tum_io.hpp>
+#include <ifs/io/redwood_log.hpp>
+#include <ifs/io/tum_io.hpp>
 
 #include "cli/cli_runner.hpp"
 

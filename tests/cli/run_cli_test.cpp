@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include <ifs/core/tum_io.hpp>
+#include <ifs/io/tum_io.hpp>
 
 #include "cli/cli_runner.hpp"
 #include "opencv/folder_fixtures.hpp"

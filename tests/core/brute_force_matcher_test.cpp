@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
 #include <ifs/core/error.hpp>
 
 namespace ifs {

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/icp.hpp>
-#include <ifs/core/point_cloud.hpp>
+#include <ifs/registration/icp.hpp>
+#include <ifs/registration/point_cloud.hpp>
 
 namespace ifs {
 namespace {

@@ -11,9 +11,10 @@
 
 #include <Eigen/Eigenvalues>
 
-#include <ifs/core/metrics.hpp>
-#include <ifs/core/redwood_log.hpp>
-#include <ifs/core/tum_io.hpp>
+#include <ifs/eval/coverage.hpp>
+#include <ifs/eval/metrics.hpp>
+#include <ifs/io/redwood_log.hpp>
+#include <ifs/io/tum_io.hpp>
 
 #include "test_data.hpp"
 

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// The ICP estimators' NeighbourIndex policy (icp.hpp): KdTree3 against a brute-force index that
-// states the rules (inclusive radius, ties to the lower index), and estimators instantiated on
+// The ICP estimators' NeighbourIndex policy (icp.hpp): KdTree3 and a counting brute-force index
+// enrolled in NeighbourIndexConformance (ifs/testing/neighbour_index.hpp: the rules, inclusive
+// radius and ties to the lower index, against exhaustive search), and estimators instantiated on
 // another index giving the very same registration. The packaged indexes (FLANN, nanoflann) are
-// checked against KdTree3 on real clouds in tests/opencv/kdtree_conformance_test.cpp.
+// enrolled, and checked against KdTree3 on real clouds, in tests/opencv/kdtree_conformance_test.cpp.
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,9 +13,10 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/concepts.hpp>
-#include <ifs/core/icp.hpp>
-#include <ifs/core/point_cloud.hpp>
+#include <ifs/pipeline/contracts.hpp>
+#include <ifs/registration/icp.hpp>
+#include <ifs/registration/point_cloud.hpp>
+#include <ifs/testing/neighbour_index.hpp>
 
 namespace ifs {
 namespace {
@@ -45,7 +47,7 @@ class BruteForceIndex {
 };
 
 #ifdef IFS_HAS_CONCEPTS
-static_assert(NeighbourIndexLike<BruteForceIndex>);
+static_assert(contract::NeighbourIndex<BruteForceIndex>);
 #endif
 
 // Three walls and a box, noisy: a scene ICP registers in a few iterations.
@@ -73,30 +75,16 @@ PointCloud cloud_of(std::vector<Eigen::Vector3d> pts) {
   return c;
 }
 
-TEST(NeighbourIndex, RadiusIsInclusiveAndTiesGoToTheLowerIndex) {
-  // An integer lattice: every query at a cell centre or on a cell edge has many equidistant
-  // neighbours, and squared distances are exact.
+TEST(NeighbourIndex, KdTree3MissLeavesTheBoundInD2) {
   std::vector<Eigen::Vector3d> pts;
   for (int x = 0; x < 8; ++x)
     for (int y = 0; y < 8; ++y)
-      for (int z = 0; z < 8; ++z) pts.emplace_back(z, x, y);  // index order differs from the split order
+      for (int z = 0; z < 8; ++z) pts.emplace_back(z, x, y);
   const KdTree3 tree(pts, 4);
-  BruteForceIndex bf;
-  bf.build(pts);
-  for (const Eigen::Vector3d& q : {Eigen::Vector3d(3.5, 3.5, 3.5), Eigen::Vector3d(2.0, 4.5, 1.0),
-                                   Eigen::Vector3d(0.5, 0.0, 6.5), Eigen::Vector3d(-1.0, 3.5, 3.5)}) {
-    double dt = 0.0, db = 0.0;
-    const int b = bf.nearest(q, 1e9, db);
-    EXPECT_EQ(tree.nearest(q, 1e9, dt), b);
-    EXPECT_EQ(dt, db);
-    // Exactly at the radius: found; just inside it: none.
-    EXPECT_EQ(tree.nearest(q, db, dt), b);
-    EXPECT_EQ(tree.nearest(q, std::nextafter(db, 0.0), dt), -1);
-    EXPECT_EQ(dt, std::nextafter(db, 0.0));
-    for (int k : {1, 2, 5, 9, 30}) EXPECT_EQ(tree.knn(q, k), bf.knn(q, k)) << "k " << k;
-  }
-  EXPECT_TRUE(tree.knn(Eigen::Vector3d::Zero(), 0).empty());
-  EXPECT_EQ(tree.knn(Eigen::Vector3d::Zero(), 1000).size(), pts.size());
+  double d2 = 0.0;
+  const double bound = std::nextafter(0.75, 0.0);  // (3.5, 3.5, 3.5): eight points at 0.75
+  EXPECT_EQ(tree.nearest(Eigen::Vector3d(3.5, 3.5, 3.5), bound, d2), -1);
+  EXPECT_EQ(d2, bound);
 }
 
 template <class E>
@@ -158,3 +146,6 @@ TEST(NeighbourIndex, EmptyPreparedCloudIsInvalidNotAnException) {
 
 }  // namespace
 }  // namespace ifs
+
+using CoreIndexTypes = ::testing::Types<ifs::KdTree3, ifs::BruteForceIndex>;
+INSTANTIATE_TYPED_TEST_SUITE_P(Core, NeighbourIndexConformance, CoreIndexTypes);

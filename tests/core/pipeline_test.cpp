@@ -11,10 +11,11 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/alignment.hpp>
-#include <ifs/core/brute_force_matcher.hpp>
-#include <ifs/core/feature_store.hpp>
-#include <ifs/core/pipeline.hpp>
+#include <ifs/eval/alignment.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/pipeline/feature_store.hpp>
+#include <ifs/pipeline/pipeline.hpp>
+#include <ifs/pipeline/selectors.hpp>
 
 namespace ifs {
 namespace {

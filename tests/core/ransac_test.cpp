@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/ransac.hpp>
-#include <ifs/core/rigid.hpp>
+#include <ifs/registration/ransac.hpp>
+#include <ifs/registration/rigid.hpp>
 
 namespace ifs {
 namespace {

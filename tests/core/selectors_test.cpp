@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/selectors.hpp>
+#include <ifs/pipeline/selectors.hpp>
 
 namespace ifs {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/tum_io.hpp>
+#include <ifs/io/tum_io.hpp>
 
 #include "test_data.hpp"
 

@@ -64,3 +64,10 @@ if(TARGET ifs_example_custom_selector)
                    -DEXIT=1 "-DMESSAGE=custom_selector: ${out}/no-such-folder"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 endif()
+
+# (d) every configuration of plans/table1.json as a typed Pipeline, identical to make_pipeline's.
+if(TARGET ifs_example_table1_pipelines)
+  add_test(NAME examples.table1_pipelines.7scenes60
+           COMMAND $<TARGET_FILE:ifs_example_table1_pipelines> ${seq} --last 59)
+  set_tests_properties(examples.table1_pipelines.7scenes60 PROPERTIES TIMEOUT 300)
+endif()

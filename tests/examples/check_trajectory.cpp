@@ -16,8 +16,8 @@
 #include <fstream>
 #include <string>
 
-#include <ifs/core/alignment.hpp>
-#include <ifs/core/tum_io.hpp>
+#include <ifs/eval/alignment.hpp>
+#include <ifs/io/tum_io.hpp>
 
 namespace {
 

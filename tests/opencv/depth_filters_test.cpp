@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/decorators.hpp>
+#include <ifs/pipeline/decorators.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/opencv/depth_filters.hpp>
 #include <ifs/opencv/folder_sources.hpp>

@@ -15,7 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <ifs/core/frame.hpp>
-#include <ifs/core/redwood_log.hpp>
+#include <ifs/io/redwood_log.hpp>
 
 #include "test_data.hpp"
 

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include <ifs/core/tum_io.hpp>
+#include <ifs/io/tum_io.hpp>
 #include <ifs/opencv/cv_adaptors.hpp>
 #include <ifs/opencv/folder_sources.hpp>
 

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/icp.hpp>
+#include <ifs/registration/icp.hpp>
 
 #include "opencv/feature_fixtures.hpp"
 

@@ -1,29 +1,28 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// The NeighbourIndex conformance of the packaged KD-trees (FlannKdTree3 from ifs::flann,
-// NanoflannKdTree3 from ifs::nanoflann) against the core's KdTree3: the same nearest neighbour
-// (index and squared distance, exactly) on real 7-Scenes clouds and on random points, the
-// same inclusive radius and tie rule, the same k nearest, and so the same ICP registration.
+// The packaged KD-trees (FlannKdTree3 from ifs::flann, NanoflannKdTree3 from ifs::nanoflann)
+// enrolled in NeighbourIndexConformance (ifs/testing/neighbour_index.hpp: random points, ties,
+// inclusive radius, knn, empty and rebuilt indexes against exhaustive search), and checked
+// against the core's KdTree3 on real 7-Scenes clouds: the same nearest neighbour (index and
+// squared distance, exactly), the same k nearest, and so the same ICP registration.
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include <ifs/core/error.hpp>
-#include <ifs/core/icp.hpp>
-#include <ifs/core/point_cloud.hpp>
+#include <ifs/registration/icp.hpp>
+#include <ifs/registration/point_cloud.hpp>
 #ifdef IFS_TEST_HAVE_FLANN
 #include <ifs/flann/flann_kdtree.hpp>
 #endif
 #ifdef IFS_TEST_HAVE_NANOFLANN
 #include <ifs/nanoflann/nanoflann_kdtree.hpp>
 #endif
-#ifdef IFS_HAS_CONCEPTS
-#include <ifs/core/concepts.hpp>
-#endif
+#include <ifs/pipeline/contracts.hpp>
+#include <ifs/testing/neighbour_index.hpp>
 
 #include "opencv/feature_fixtures.hpp"
 
@@ -46,10 +45,10 @@ TYPED_TEST_SUITE(KdTreeConformance, PackagedIndexes);
 
 #ifdef IFS_HAS_CONCEPTS
 #ifdef IFS_TEST_HAVE_FLANN
-static_assert(NeighbourIndexLike<FlannKdTree3>);
+static_assert(contract::NeighbourIndex<FlannKdTree3>);
 #endif
 #ifdef IFS_TEST_HAVE_NANOFLANN
-static_assert(NeighbourIndexLike<NanoflannKdTree3>);
+static_assert(contract::NeighbourIndex<NanoflannKdTree3>);
 #endif
 #endif
 
@@ -60,33 +59,18 @@ I built_on(const std::vector<Eigen::Vector3d>& pts) {
   return idx;
 }
 
-/// Every query: the same nearest (index and squared distance) as KdTree3 unbounded, within the
-/// ICP's correspondence distances, and exactly at / just inside its own nearest distance; the
-/// same k nearest for k = 1 and `k`.
+/// Every query: the same answers as KdTree3 (ifs::testing::same_neighbours: nearest within the
+/// ICP's correspondence distances and unbounded, exactly at / just inside its own nearest
+/// distance, k nearest for k = 1 and `k`).
 template <class I>
 void expect_same_as_kdtree(const std::vector<Eigen::Vector3d>& pts, const std::vector<Eigen::Vector3d>& queries, int k) {
   const KdTree3 ref(pts);
   const I idx = built_on<I>(pts);
-  ASSERT_EQ(idx.size(), pts.size());
+  EXPECT_TRUE(ifs::testing::same_neighbours(idx, ref, queries, k));
   int found = 0;
-  for (std::size_t q = 0; q < queries.size(); ++q) {
-    const Eigen::Vector3d& x = queries[q];
-    double dr = 0.0, di = 0.0;
-    for (double r2 : {std::numeric_limits<double>::infinity(), 0.25 * 0.25, 0.08 * 0.08, 0.01 * 0.01}) {
-      const int jr = ref.nearest(x, r2, dr);
-      ASSERT_EQ(idx.nearest(x, r2, di), jr) << "query " << q << " radius^2 " << r2;
-      ASSERT_EQ(di, dr) << "query " << q;
-      found += jr >= 0;
-    }
-    const int j = ref.nearest(x, std::numeric_limits<double>::infinity(), dr);
-    ASSERT_EQ(idx.nearest(x, dr, di), j) << "query " << q << ": the radius is inclusive";
-    if (dr > 0.0) {  // just inside the nearest distance: none (a query on a point has none inside)
-      ASSERT_EQ(idx.nearest(x, std::nextafter(dr, 0.0), di), -1) << "query " << q;
-    }
-    ASSERT_EQ(idx.knn(x, 1), std::vector<int>{j});
-    ASSERT_EQ(idx.knn(x, k), ref.knn(x, k)) << "query " << q;
-  }
-  EXPECT_GT(found, int(queries.size()));  // the bounded searches find something too
+  double d2 = 0.0;
+  for (const auto& q : queries) found += ref.nearest(q, 0.01 * 0.01, d2) >= 0;
+  EXPECT_GT(found, 0);  // the bounded searches find something too
 }
 
 /// A 7-Scenes frame's cloud as ICP builds it (3000 points with normals), or all of it.
@@ -122,45 +106,13 @@ TYPED_TEST(KdTreeConformance, SameNearestNeighboursOnAFullResolutionCloud) {
   expect_same_as_kdtree<TypeParam>(origin.points, cand.points, 8);
 }
 
-TYPED_TEST(KdTreeConformance, SameNearestNeighboursOnRandomPointsAndALattice) {
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<Eigen::Vector3d> pts(5000), queries(500);
-  for (auto& p : pts) p = {u(rng), u(rng), 0.3 * u(rng)};
-  for (auto& q : queries) q = {1.2 * u(rng), 1.2 * u(rng), u(rng)};
-  expect_same_as_kdtree<TypeParam>(pts, queries, 10);
-  // Ties: a lattice queried at cell centres, edge midpoints and lattice points.
-  std::vector<Eigen::Vector3d> lattice, lq;
-  for (int x = 0; x < 10; ++x)
-    for (int y = 0; y < 10; ++y)
-      for (int z = 0; z < 6; ++z) lattice.emplace_back(0.1 * y, 0.1 * z, 0.1 * x);
-  for (int x = 0; x < 9; ++x)
-    for (int y = 0; y < 9; ++y) {
-      lq.emplace_back(0.1 * x + 0.05, 0.1 * y + 0.05, 0.25);
-      lq.emplace_back(0.1 * x, 0.1 * y + 0.05, 0.3);
-      lq.emplace_back(0.1 * x, 0.1 * y, 0.2);
-    }
-  expect_same_as_kdtree<TypeParam>(lattice, lq, 6);
-}
-
-TYPED_TEST(KdTreeConformance, EmptyAndTinyIndexes) {
+TYPED_TEST(KdTreeConformance, AMissLeavesTheBoundInD2) {
   const std::vector<Eigen::Vector3d> none, one{Eigen::Vector3d(1, 2, 3)};
-  const TypeParam a = built_on<TypeParam>(none);
   double d2 = 0.0;
-  EXPECT_EQ(a.size(), 0u);
-  EXPECT_EQ(a.nearest(Eigen::Vector3d::Zero(), 1.0, d2), -1);
+  EXPECT_EQ(built_on<TypeParam>(none).nearest(Eigen::Vector3d::Zero(), 1.0, d2), -1);
   EXPECT_EQ(d2, 1.0);
-  EXPECT_TRUE(a.knn(Eigen::Vector3d::Zero(), 3).empty());
-  const TypeParam b = built_on<TypeParam>(one);
-  EXPECT_EQ(b.nearest(Eigen::Vector3d(1, 2, 4), 1.0, d2), 0);
-  EXPECT_EQ(d2, 1.0);
-  EXPECT_EQ(b.knn(Eigen::Vector3d::Zero(), 3), std::vector<int>{0});
-  EXPECT_TRUE(b.knn(Eigen::Vector3d::Zero(), 0).empty());
-  // Rebuilt on other points: only those count.
-  TypeParam c;
-  c.build(one);
-  c.build(none);
-  EXPECT_EQ(c.nearest(Eigen::Vector3d(1, 2, 3), 1.0, d2), -1);
+  EXPECT_EQ(built_on<TypeParam>(one).nearest(Eigen::Vector3d::Zero(), 2.0, d2), -1);
+  EXPECT_EQ(d2, 2.0);
 }
 
 TYPED_TEST(KdTreeConformance, SameRegistrationOnARealPair) {
@@ -194,3 +146,10 @@ TEST(NanoflannKdTree3, BadLeafSizeIsAnInvalidArgument) {
 
 }  // namespace
 }  // namespace ifs
+
+#ifdef IFS_TEST_HAVE_FLANN
+INSTANTIATE_TYPED_TEST_SUITE_P(Flann, NeighbourIndexConformance, ::testing::Types<ifs::FlannKdTree3>);
+#endif
+#ifdef IFS_TEST_HAVE_NANOFLANN
+INSTANTIATE_TYPED_TEST_SUITE_P(Nanoflann, NeighbourIndexConformance, ::testing::Types<ifs::NanoflannKdTree3>);
+#endif

@@ -11,10 +11,10 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <ifs/core/decorators.hpp>
+#include <ifs/pipeline/decorators.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/core/pose.hpp>
-#include <ifs/core/ransac.hpp>
+#include <ifs/registration/ransac.hpp>
 #include <ifs/opencv/folder_sources.hpp>
 #include <ifs/opencv/klt.hpp>
 

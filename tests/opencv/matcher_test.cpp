@@ -13,7 +13,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/flann/flann_matcher.hpp>
 #include <ifs/opencv/feature_extractor.hpp>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// TUM image lists and their association (ifs/core/tum_lists.hpp), on the real fr1/xyz lists.
+// TUM image lists and their association (ifs/io/tum_lists.hpp), on the real fr1/xyz lists.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/tum_lists.hpp>
+#include <ifs/io/tum_lists.hpp>
 
 #include "test_data.hpp"
 

@@ -8,11 +8,12 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/alignment.hpp>
-#include <ifs/core/brute_force_matcher.hpp>
-#include <ifs/core/decorators.hpp>
-#include <ifs/core/feature_store.hpp>
-#include <ifs/core/pipeline.hpp>
+#include <ifs/eval/alignment.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/pipeline/decorators.hpp>
+#include <ifs/pipeline/feature_store.hpp>
+#include <ifs/pipeline/pipeline.hpp>
+#include <ifs/pipeline/selectors.hpp>
 #include <ifs/opencv/feature_extractor.hpp>
 #include <ifs/opencv/folder_sources.hpp>
 

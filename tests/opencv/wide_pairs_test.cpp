@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include <ifs/core/brute_force_matcher.hpp>
-#include <ifs/core/ransac.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/registration/ransac.hpp>
 #include <ifs/opencv/feature_extractor.hpp>
 #include <ifs/opencv/folder_sources.hpp>
 

@@ -23,7 +23,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/frame.hpp>
-#include <ifs/core/frame_source.hpp>
+#include <ifs/pipeline/frame_source.hpp>
 
 #include "../../src/openni2/oni_format.hpp"  // ifs's OpenNI2 playback thread, for the tests too
 #include "test_data.hpp"

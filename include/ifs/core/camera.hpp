@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+// PinholeIntrinsics: the pinhole camera model with Brown-Conrady distortion.
 #pragma once
 
 #include <array>

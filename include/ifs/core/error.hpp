@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+// The exceptions ifs throws: InputError (bad data in a file) and InvalidArgument.
 #pragma once
 
 #include <cstddef>

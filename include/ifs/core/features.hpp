@@ -6,7 +6,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -40,11 +39,6 @@ struct FrameFeatures {
   Descriptors descriptors;
   double sharpness = 0.0;                  ///< image sharpness (higher: sharper); 0 when not computed
   std::size_t detected = 0;                ///< keypoints detected before the depth check
-  /// Anything else an extractor keeps for the estimator (dense_registration.hpp keeps the
-  /// frame's point cloud here); null when unused. Its type is the extractor's and estimator's
-  /// shared business.
-  std::shared_ptr<const void> dense;
-
   std::size_t size() const noexcept { return points.size(); }
 };
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+// Frame, one RGB-D frame as views (DepthView, color order), owning or wrapping the caller's memory.
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+// ImageView (non-owning, strided) and Image (owning, contiguous): interleaved images.
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+// Pose (Eigen::Isometry3d, T_a_b naming) and the rotation helpers every module uses.
 #pragma once
 
 #include <algorithm>

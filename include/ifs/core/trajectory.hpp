@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+// StampedPose and Trajectory: camera poses ordered by time, and path lengths.
 #pragma once
 
 #include <algorithm>
@@ -16,6 +17,23 @@ struct StampedPose {
   double timestamp_s = 0.0;
   Pose T_world_camera = Pose::Identity();
 };
+
+namespace detail {
+inline Eigen::Vector3d position_of(const Pose& p) { return p.translation(); }
+inline Eigen::Vector3d position_of(const StampedPose& p) { return p.T_world_camera.translation(); }
+}  // namespace detail
+
+/// Length of the path through the positions of the poses in [first, last) [m] (elements Pose or
+/// StampedPose): the sum of the distances between consecutive positions. The one path-length
+/// implementation (Trajectory::path_length_m, eval/coverage.hpp and the RPE's metre deltas).
+template <class It>
+double path_length_m(It first, It last) {
+  double len = 0.0;
+  if (first == last) return len;
+  for (It prev = first++; first != last; prev = first++)
+    len += (detail::position_of(*first) - detail::position_of(*prev)).norm();
+  return len;
+}
 
 /// Camera poses ordered by time.
 class Trajectory {
@@ -39,12 +57,7 @@ class Trajectory {
   const std::vector<StampedPose>& poses() const noexcept { return poses_; }
 
   /// Length of the path through the positions [m].
-  double path_length_m() const {
-    double len = 0.0;
-    for (std::size_t i = 1; i < poses_.size(); ++i)
-      len += (poses_[i].T_world_camera.translation() - poses_[i - 1].T_world_camera.translation()).norm();
-    return len;
-  }
+  double path_length_m() const { return ifs::path_length_m(poses_.begin(), poses_.end()); }
 
   /// Index of the pose whose timestamp is nearest to t, if within max_diff_s.
   /// Precondition: timestamps non-decreasing.

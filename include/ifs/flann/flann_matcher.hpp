@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include <ifs/core/brute_force_matcher.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
 #include <ifs/core/features.hpp>
 
 namespace ifs {

@@ -17,7 +17,7 @@
 #include <nanoflann.hpp>
 
 #include <ifs/core/error.hpp>
-#include <ifs/core/point_cloud.hpp>
+#include <ifs/registration/point_cloud.hpp>
 
 namespace ifs {
 

@@ -13,7 +13,7 @@
 #include <string_view>
 
 #include <ifs/core/frame.hpp>
-#include <ifs/core/frame_source.hpp>
+#include <ifs/pipeline/frame_source.hpp>
 
 namespace ifs {
 

@@ -31,7 +31,7 @@
 #include <string>
 
 #include <ifs/core/camera.hpp>
-#include <ifs/core/frame_source.hpp>
+#include <ifs/pipeline/frame_source.hpp>
 
 namespace ifs {
 
@@ -65,7 +65,7 @@ struct FolderOptions {
 /// the reverse), two files for one frame, and a malformed pose or intrinsics file.
 std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const FolderOptions& options = {});
 
-/// TUM RGB-D folder: rgb.txt, depth.txt (see parse_tum_list in ifs/core/tum_lists.hpp),
+/// TUM RGB-D folder: rgb.txt, depth.txt (see parse_tum_list in ifs/io/tum_lists.hpp),
 /// optional groundtruth.txt (TUM trajectory, read_tum), depth scale 5000. RGB and depth are
 /// associated exactly as TUM's associate.py does (associate_tum: pairs below 0.02 s, greedy
 /// one-to-one by difference, in rgb time order). Frame::index = position in that order,

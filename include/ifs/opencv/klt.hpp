@@ -18,7 +18,8 @@
 #include <Eigen/Core>
 
 #include <ifs/core/frame.hpp>
-#include <ifs/core/rigid.hpp>
+#include <ifs/registration/dense.hpp>
+#include <ifs/registration/rigid.hpp>
 
 namespace ifs {
 
@@ -104,16 +105,12 @@ class KltTracker {
 /// KltTracker's result (the consecutive selector: chain length 1 = direct KLT).
 ///
 /// Frames are identified by Frame::index and held weakly: add() keeps a weak_ptr, so a frame
-/// lives as long as the caller keeps it (in `ifs run`, the pipeline's feature store holds each
-/// buffered frame in FrameFeatures::dense until the window has passed it); frames the caller
+/// lives as long as the caller keeps it (in a pipeline, the feature store holds each buffered
+/// frame in FrameData::frame until the window has passed it); frames the caller
 /// has let go are forgotten, and the chain goes through the frames it still holds. The origin
 /// and the candidate are passed to track() and need not have been added.
 ///
-/// In a Pipeline no hook is needed: the Store's extractor sees every frame once, in order,
-/// the frames the selector will skip included, so it feeds the chain (keeping the frame in
-/// FrameFeatures::dense, e.g. DenseData::frame, and adding an aliasing shared_ptr to it), and
-/// the estimator, which gets the origin's and the candidate's FrameFeatures, calls track().
-/// `ifs run --correspondence klt` does exactly this (src/cli/cmd_run.cpp).
+/// In a Pipeline, KltChainMatcher (below) is the WindowMatcher that feeds and uses a chain.
 ///
 /// Deterministic; not thread-safe (track() updates the chains). A moved-from chain may only be
 /// assigned to or destroyed.
@@ -153,5 +150,38 @@ class KltChain {
 
 /// Throws InvalidArgument for settings outside the ranges documented at KltSettings.
 void check_klt_settings(const KltSettings& s);
+
+/// KLT straight from the origin to the candidate as a WindowMatcher over FrameData (the store
+/// keeps each frame: WithFrame, or WithDenseCloud with keep_frame). A frame without its image
+/// gives no correspondences.
+struct KltMatcher {
+  KltTracker tracker;
+  Correspondences match(const FrameData& origin, const FrameData& candidate) const {
+    if (!origin.frame || !candidate.frame || origin.frame->color.empty() || candidate.frame->color.empty()) return {};
+    return tracker.track(*origin.frame, *candidate.frame);
+  }
+};
+
+/// KLT frame by frame through the window (KltChain) as a WindowMatcher over FrameData: it
+/// observes every frame the store adds (held weakly: the chain forgets a frame once the store
+/// has released it) and tracks the origin's corners through them into the candidate. Copies
+/// share one chain.
+class KltChainMatcher {
+ public:
+  KltChainMatcher() : chain_(std::make_shared<KltChain>()) {}
+  explicit KltChainMatcher(KltSettings s) : chain_(std::make_shared<KltChain>(s)) {}
+
+  void observe(const FrameData& f) {
+    if (f.frame && !f.frame->color.empty()) chain_->add(f.frame);
+  }
+  Correspondences match(const FrameData& origin, const FrameData& candidate) {
+    if (!origin.frame || !candidate.frame || origin.frame->color.empty() || candidate.frame->color.empty()) return {};
+    return chain_->track(*origin.frame, *candidate.frame);
+  }
+  KltChain& chain() noexcept { return *chain_; }
+
+ private:
+  std::shared_ptr<KltChain> chain_;
+};
 
 }  // namespace ifs

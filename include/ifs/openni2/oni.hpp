@@ -11,7 +11,7 @@
 #include <string>
 
 #include <ifs/core/camera.hpp>
-#include <ifs/core/frame_source.hpp>
+#include <ifs/pipeline/frame_source.hpp>
 
 namespace ifs {
 

@@ -5,11 +5,12 @@
 #include <sstream>
 
 #include <ifs/core.hpp>
+#include <ifs/io.hpp>
 #ifdef CONSUMER_HAS_OPENCV
 #include <ifs/opencv/folder_sources.hpp>
 #endif
 #ifdef CONSUMER_HAS_NANOFLANN
-#include <ifs/core/icp.hpp>
+#include <ifs/registration/icp.hpp>
 #include <ifs/nanoflann/nanoflann_kdtree.hpp>
 #endif
 

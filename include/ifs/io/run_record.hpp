@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// RunRecord: the files `ifs run` writes into its output folder, one schema, written and read here (ifs::io).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <ifs/core/trajectory.hpp>
+#include <ifs/pipeline/records.hpp>
+
+namespace ifs {
+
+/// The run.json "schema_version" this library writes and the newest it reads. A run.json
+/// without the key (written before the schema) reads as version 0: the same files.
+inline constexpr int kRunSchemaVersion = 1;
+
+/// One line of keyframes.txt.
+struct KeyframeRow {
+  std::size_t frame_index = 0;
+  double timestamp_s = 0.0;
+  int segment = 0;
+  int inliers = 0;             ///< to the reference keyframe; 0 at a segment start
+  double rmse_m = 0.0;         ///< the registration's inlier RMSE
+  std::string path = "start";  ///< "start" at a segment start, else the estimator path (RigidResult::method)
+  std::optional<std::size_t> reference_frame_index;  ///< unset ("-") at a segment start
+};
+
+/// A keyframe event as its keyframes.txt line.
+inline KeyframeRow keyframe_row(const KeyframeEvent& k) {
+  KeyframeRow r;
+  r.frame_index = k.frame.index;
+  r.timestamp_s = k.frame.timestamp_s;
+  r.segment = k.segment;
+  r.inliers = k.segment_start ? 0 : k.registration.inliers;
+  r.rmse_m = k.registration.inlier_rmse_m;
+  r.path = k.segment_start ? "start" : k.registration.method;
+  r.reference_frame_index = k.reference_frame_index;
+  return r;
+}
+
+/// One row of matrix.csv (`ifs run --full-matrix`): frame `to` registered to frame `from`.
+struct MatrixRow {
+  int from = 0;
+  int to = 0;
+  int inliers = 0;
+};
+
+/// One segment of run.json: the frames its keyframes span.
+struct SegmentSpan {
+  int segment = 0;
+  std::size_t first_frame = 0;  ///< frame index of its first keyframe
+  std::size_t last_frame = 0;   ///< frame index of its last keyframe
+  std::size_t keyframes = 0;
+  std::size_t frames_spanned = 0;  ///< frames read from first_frame to last_frame
+};
+
+/// run.json's "counts".
+struct RunCounts {
+  std::size_t frames = 0;  ///< frames read
+  std::size_t keyframes = 0;
+  std::size_t segments = 0;
+  std::size_t tracking_breaks = 0;
+  std::size_t registrations = 0;
+  std::size_t backtracks = 0;
+  std::size_t windows = 0;
+  std::size_t map_points = 0;
+};
+
+/// What run.json derives from the raw data (summarize_run).
+struct RunSummary {
+  RunCounts counts;
+  std::vector<SegmentSpan> segments;      ///< by segment number
+  double longest_segment_fraction = 0.0;  ///< frames_spanned of the longest segment / frames read
+  double fps = 0.0;                       ///< frames read / total_s (0 when total_s is 0)
+};
+
+/// run.json's "ate": the keyframe trajectory against the ground truth (SE(3)-aligned).
+struct AteSummary {
+  double rmse_m = 0.0;
+  double mean_m = 0.0;
+  double median_m = 0.0;
+  double max_m = 0.0;
+  std::size_t pairs = 0;
+  std::string alignment = "se3";
+};
+
+/// Everything one `ifs run` writes into its output folder but map.ply: trajectory.tum,
+/// keyframes.txt, frames.csv, windows.csv, matrix.csv (with --full-matrix) and run.json.
+/// A run fills the raw fields; write_run_record derives the rest (summarize_run).
+struct RunRecord {
+  // ---- raw: what the run fills in
+  std::string input;                   ///< the INPUT argument
+  std::string kind;                    ///< FrameSource::kind()
+  std::string selector;                ///< --selector (named in trajectory.tum's header)
+  std::string parameters_json = "{}";  ///< a JSON object: run.json's "parameters" (re-indented there)
+  Trajectory trajectory;               ///< keyframe poses T_world_camera
+  std::vector<KeyframeRow> keyframes;  ///< in keyframe order (keyframe_row of each event)
+  std::vector<FrameRecord> frames;     ///< any order: frames.csv is sorted by frame index
+  std::vector<WindowRecord> windows;   ///< read back with `valid` empty and Check::tries 0 (not in the file)
+  std::vector<TrackingBreak> breaks;
+  std::optional<std::vector<MatrixRow>> matrix;  ///< --full-matrix (nullopt: no matrix.csv)
+  std::size_t frames_read = 0;
+  std::size_t map_points = 0;  ///< 0 without a map
+  StageTimes stages;           ///< stage times, registrations, backtracks
+  double total_s = 0.0;
+  double decode_s = 0.0;
+  double peak_rss_mb = 0.0;
+  std::optional<AteSummary> ate;              ///< set by evaluate_against_ground_truth when it aligns
+  std::optional<double> ground_truth_path_m;  ///< set by evaluate_against_ground_truth
+
+  // ---- derived: write_run_record writes summarize_run(record), whatever this holds;
+  // read_run_record reads it from run.json as written.
+  RunSummary summary;
+  int schema_version = kRunSchemaVersion;  ///< as read (0: before the schema); written: kRunSchemaVersion
+};
+
+/// Segments (frames each spans), counts, longest_segment_fraction and fps from the raw fields.
+RunSummary summarize_run(const RunRecord& rec);
+
+/// With a non-empty ground truth: ground_truth_path_m, and the ATE of the trajectory (TUM
+/// association within 0.02 s, SE(3)) when at least 3 keyframes associate. Nothing otherwise.
+void evaluate_against_ground_truth(RunRecord& rec, const Trajectory& gt);
+
+/// The text write_run_record writes as run.json. Throws InvalidArgument when parameters_json
+/// is not a JSON object.
+std::string run_json_text(const RunRecord& rec);
+
+/// Writes the record's files into `dir` (created when missing), each checked and flushed.
+/// Throws InputError naming the folder or the file that cannot be written, InvalidArgument
+/// for parameters_json that is not a JSON object.
+void write_run_record(const std::string& dir, const RunRecord& rec);
+
+/// Reads a run folder (matrix.csv only when it is there). Throws InputError naming the file
+/// (and the line) for a missing or malformed file, and for a run.json schema_version newer
+/// than kRunSchemaVersion.
+RunRecord read_run_record(const std::string& dir);
+
+}  // namespace ifs

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// What `ifs run` does, as a library: open an input, compose the pipeline a PipelineConfig describes, run it.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <ifs/core/trajectory.hpp>
+#include <ifs/pipeline/any.hpp>
+#include <ifs/pipeline/config.hpp>
+#include <ifs/pipeline/frame_source.hpp>
+#include <ifs/pipeline/point_map.hpp>
+#include <ifs/pipeline/records.hpp>
+
+namespace ifs {
+
+/// Opens `input` (an .oni recording, or a 7-Scenes / TUM / pose-list folder recognised by its
+/// contents) with the decorators `source` asks for (range, gait blur, depth filter, depth range).
+/// Throws InputError naming the input when it is of no known kind, InvalidArgument for bad options.
+std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceConfig& source);
+
+/// The pipeline `config` describes, composed from the registries (odometry/registry.hpp).
+/// Throws InvalidArgument naming the option for a bad value (an unknown selector, estimator,
+/// matcher, feature type...) and InputError for an unreadable keyframe list.
+RuntimePipeline make_pipeline(const PipelineConfig& config);
+
+/// What a long run tells its caller while it goes (the library never prints).
+struct OdometryCallbacks {
+  /// After each frame: frames read so far, and the source's size when known.
+  std::function<void(std::size_t done, std::optional<std::size_t> total)> progress;
+  /// Each step's output as it becomes final (keyframes still carry their pixels when the config maps).
+  std::function<void(const StepOutput&)> step;
+};
+
+/// Everything a run produced.
+struct OdometryRun {
+  Trajectory trajectory;                   ///< keyframe poses T_world_camera
+  std::vector<KeyframeEvent> keyframes;    ///< without pixels
+  std::vector<FrameRecord> frames;         ///< in the order they left the pipeline
+  std::vector<WindowRecord> windows;
+  std::vector<TrackingBreak> breaks;
+  std::vector<std::array<int, 3>> matrix;  ///< config.full_matrix: from, to, inliers
+  std::optional<VoxelMap> map;             ///< config.map: the fused keyframes
+  StageTimes stages;
+  double decode_s = 0.0;                   ///< reading and decoding frames
+  double total_s = 0.0;
+  std::size_t frames_read = 0;
+};
+
+/// Runs the pipeline of `config` over every frame of `source`.
+OdometryRun run_odometry(FrameSource& source, const PipelineConfig& config, const OdometryCallbacks& callbacks = {});
+
+/// `config` as a JSON object (run.json's parameters block): every option, by its config name.
+std::string config_to_json(const PipelineConfig& config);
+
+}  // namespace ifs

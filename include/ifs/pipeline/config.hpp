@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// PipelineConfig: every option of `ifs run` in one struct, its defaults in one place.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include <ifs/core/feature_settings.hpp>
+#include <ifs/pipeline/records.hpp>
+#include <ifs/pipeline/selectors.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/registration/point_cloud.hpp>
+#include <ifs/registration/ransac.hpp>
+
+namespace ifs {
+
+/// How the input is read and decorated (odometry/odometry.hpp's open_input).
+struct SourceConfig {
+  std::size_t first = 0;                ///< first frame used (0-based position in the sequence)
+  std::optional<std::size_t> last;      ///< last frame used (inclusive)
+  std::size_t stride = 1;               ///< every k-th frame (>= 1)
+  std::optional<double> min_depth_m;    ///< depth nearer than this is dropped
+  std::optional<double> max_depth_m;    ///< depth farther than this is dropped
+  std::optional<double> fps;            ///< frame rate of folders without timestamps
+  std::string intrinsics;               ///< "fx,fy,cx,cy", a TUM camera (fr1|fr2|fr3) or a file; "" the data set's own
+  std::optional<double> depth_scale;    ///< raw depth units per metre
+  std::string color_intrinsics;         ///< "fx,fy,cx,cy" of an unregistered colour camera, or "registered"
+  std::optional<std::string> gait_blur; ///< set: synthetic gait blur; "" the defaults or "FREQ_HZ,MAX_BLUR_PX"
+  std::string depth_filter = "none";    ///< none | median | bilateral
+};
+
+/// Every option of a run: make_pipeline(config) composes the pipeline it describes and
+/// run_odometry runs it; config_to_json writes it as run.json's parameters block.
+struct PipelineConfig {
+  // The selector (registry names: ifs, consecutive, stride, manual, sharpness).
+  std::string selector = "ifs";
+  std::size_t window = PipelineSettings{}.window_size;  ///< N: frames after the origin it may be registered to
+  std::size_t selector_stride = 5;                      ///< k of `stride`
+  std::string keyframes_file;                           ///< frame indices for `manual`
+  double sharpness_level = 1.0;                         ///< factor on the window's mean sharpness (`sharpness`)
+  VerifySettings verify;                                ///< IFS verification
+  bool backtrack = PipelineSettings{}.backtrack;
+  // Features and matching.
+  std::string features = "orb";  ///< orb | sift | akaze | brisk | surf (where OpenCV has it)
+  int max_features = FeatureSettings{}.max_features;
+  float max_depth_step = FeatureSettings{}.max_depth_step;
+  int orb_fast_threshold = FeatureSettings{}.orb_fast_threshold;
+  std::string matcher = "bf";    ///< bf | flann
+  float ratio = MatcherSettings{}.ratio;
+  bool mutual = MatcherSettings{}.mutual;
+  std::string correspondence = "descriptors";  ///< descriptors | klt
+  std::string klt_mode = "chain";              ///< chain | direct
+  // Registration (registry names: ransac, icp, plane-icp, gicp, hybrid).
+  std::string estimator = "ransac";
+  std::string dense = "gicp";  ///< the hybrid's refinement: icp | plane-icp | gicp
+  int dense_points = CloudSettings{}.max_points;
+  double ransac_threshold_m = RansacSettings{}.inlier_threshold_m;
+  int ransac_iterations = RansacSettings{}.max_iterations;
+  int min_inliers = RansacSettings{}.min_inliers;
+  bool depth_weighted = RansacSettings{}.depth_weighted_refit;
+  double robust_scale_m = RansacSettings{}.robust_scale_m;
+  // Outputs.
+  bool map = true;        ///< fuse the keyframes into a voxel map
+  double voxel_m = 0.02;  ///< its voxel size
+  bool full_matrix = false;  ///< also register every frame to each of the N before it (matrix.csv)
+  // The input.
+  SourceConfig source;
+
+  /// The pipeline's own settings.
+  PipelineSettings pipeline_settings() const {
+    PipelineSettings ps;
+    ps.window_size = window;
+    ps.keep_keyframe_pixels = map;
+    ps.backtrack = backtrack;
+    return ps;
+  }
+  /// RANSAC's settings.
+  RansacSettings ransac_settings() const {
+    RansacSettings rs;
+    rs.inlier_threshold_m = ransac_threshold_m;
+    rs.max_iterations = ransac_iterations;
+    rs.min_inliers = min_inliers;
+    rs.depth_weighted_refit = depth_weighted;
+    rs.robust_scale_m = robust_scale_m;
+    return rs;
+  }
+  /// The matcher's settings.
+  MatcherSettings matcher_settings() const {
+    MatcherSettings ms;
+    ms.ratio = ratio;
+    ms.mutual = mutual;
+    return ms;
+  }
+  /// The feature extractor's settings (the type is parsed by the OpenCV adaptor).
+  FeatureSettings feature_settings() const {
+    FeatureSettings fs;
+    fs.max_features = max_features;
+    fs.max_depth_step = max_depth_step;
+    fs.orb_fast_threshold = orb_fast_threshold;
+    return fs;
+  }
+};
+
+}  // namespace ifs

@@ -1,0 +1,398 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// The policy-based IFS pipeline: FrameSource -> FeatureStore (once per frame) -> FrameSelector
+// (which frame of the origin's window comes next) -> WindowMatcher + RigidEstimator.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <ifs/core/error.hpp>
+#include <ifs/core/features.hpp>
+#include <ifs/core/frame.hpp>
+#include <ifs/pipeline/contracts.hpp>
+#include <ifs/pipeline/records.hpp>
+#include <ifs/pipeline/window.hpp>
+#include <ifs/registration/ransac.hpp>
+#include <ifs/registration/rigid.hpp>
+
+namespace ifs {
+
+/// A source slot for pipelines that are only pushed to (no source of their own).
+struct PushOnly {};
+
+/// The pipeline. Its policies are public members: tune them directly
+/// (`p.estimator.settings.inlier_threshold_m = 0.05`). Frames are pushed one at a time
+/// (push / finish, bounded delay of at most the window size) or pulled from `source` (run).
+/// Each policy is one of the seams of pipeline/contracts.hpp:
+///
+/// Source:    PushOnly, a FrameSource, or a pointer to one (std::unique_ptr<FrameSource>)
+/// Store:     FeatureStore; its features type F (traits::features_t) is what the matcher and
+///            the estimator are given of each frame
+/// Matcher:   WindowMatcher over F (descriptor matches, lifted here, or correspondences)
+/// Selector:  FrameSelector
+/// Estimator: RigidEstimator over F
+template <class Source, class Store, class Matcher, class Selector, class Estimator = RansacSvdEstimator>
+#ifdef IFS_HAS_CONCEPTS
+  requires contract::FeatureStore<Store> && contract::WindowMatcher<Matcher, traits::features_t<Store>> &&
+           contract::FrameSelector<Selector> && contract::RigidEstimator<Estimator, traits::features_t<Store>>
+#endif
+class Pipeline {
+  static_assert(traits::check_feature_store<Store>());
+  static_assert(traits::check_window_matcher<Matcher, traits::features_t<Store>>());
+  static_assert(traits::check_frame_selector<Selector>());
+  static_assert(traits::check_rigid_estimator<Estimator, traits::features_t<Store>>());
+
+ public:
+  /// What the store keeps of each frame (FrameFeatures or derived from it).
+  using Features = traits::features_t<Store>;
+
+  Source source;
+  Store store;
+  Matcher matcher;
+  Selector selector;
+  Estimator estimator;
+  PipelineSettings settings;
+
+  Pipeline() = default;
+  Pipeline(Source src, Store st, Matcher m, Selector sel, Estimator est = {}, PipelineSettings ps = {})
+      : source(std::move(src)), store(std::move(st)), matcher(std::move(m)), selector(std::move(sel)),
+        estimator(std::move(est)), settings(ps) {}
+
+  /// Pushes the next frame. Frames must come in order. Returns what became final.
+  StepOutput push(Frame frame) {
+    if (settings.window_size == 0) throw InvalidArgument("pipeline window size must be at least 1");
+    StepOutput out;
+    Entry e;
+    const auto t0 = Clock::now();
+    e.features = store.add(frame);
+    if constexpr (traits::has_observe_v<Matcher, Features>) matcher.observe(*e.features);
+    times_.features_s += seconds_since(t0);
+    if (!settings.keep_keyframe_pixels) {  // only the features are needed from here on
+      frame.color = {};
+      frame.depth = {};
+      frame.storage.reset();
+    }
+    e.frame = std::move(frame);
+    buffer_.push_back(std::move(e));
+    if (!origin_) start_segment(out);
+    while (origin_ && (is_ready() || buffer_.size() >= max_buffer())) step(out, false);
+    return out;
+  }
+
+  /// Ends the stream: decides on the frames still buffered.
+  StepOutput finish() {
+    StepOutput out;
+    if (!origin_) start_segment(out);
+    while (origin_ && !buffer_.empty()) step(out, true);
+    for (auto& e : buffer_) release_entry(e, out, false);
+    buffer_.clear();
+    if (origin_) {
+      Entry last = std::move(*origin_);
+      origin_.reset();
+      release_entry(last, out, !pending_start_, /*as_origin=*/true);
+      pending_start_ = false;
+    }
+    return out;
+  }
+
+  /// Pulls every frame from `source`; `on_step(const StepOutput&)` sees each step's output.
+  template <class OnStep>
+  StepOutput run(OnStep&& on_step) {
+    static_assert(!std::is_same_v<Source, PushOnly>, "run() needs a source; push() frames instead");
+    StepOutput all;
+    while (auto f = next_frame()) {
+      StepOutput o = push(std::move(*f));
+      on_step(o);
+      all.append(std::move(o));
+    }
+    StepOutput o = finish();
+    on_step(o);
+    all.append(std::move(o));
+    return all;
+  }
+  StepOutput run() {
+    return run([](const StepOutput&) {});
+  }
+
+  /// Registers `candidate` to `origin` with the pipeline's matcher and estimator, as every
+  /// window registration does, outside the pipeline's bookkeeping (not counted in times()).
+  RigidResult register_features(const Features& origin, const Features& candidate) {
+    return register_timed(origin, candidate, nullptr);
+  }
+
+  const StageTimes& times() const noexcept { return times_; }
+  int segments() const noexcept { return segment_ + 1; }
+  std::size_t buffered() const noexcept { return buffer_.size(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  struct Entry {
+    Frame frame;
+    std::shared_ptr<const Features> features;
+    std::optional<Evaluation> last_eval;  ///< registration to the current origin
+    RigidResult last_result;              ///< of that registration (for the chosen one: its edge)
+    Pose pose = Pose::Identity();         ///< T_world_camera, once it is a keyframe
+    bool selected = false;
+    int segment = -1;
+  };
+  // A keyframe a window is registered to: the origin, or the keyframe before it (kept for
+  // backtracking; its features outlive its release from the store).
+  struct Reference {
+    std::size_t frame_index = 0;
+    std::shared_ptr<const Features> features;
+    Pose pose = Pose::Identity();
+  };
+  static Reference reference_of(const Entry& e) { return {e.frame.index, e.features, e.pose}; }
+
+  std::optional<Frame> next_frame() {
+    if constexpr (std::is_pointer_v<Source> || is_smart_pointer<Source>::value)
+      return source->next();
+    else
+      return source.next();
+  }
+  template <class T, class = void>
+  struct is_smart_pointer : std::false_type {};
+  template <class T>
+  struct is_smart_pointer<T, std::void_t<decltype(std::declval<T&>().operator->())>> : std::true_type {};
+
+  std::size_t max_buffer() const {
+    return settings.max_buffer ? settings.max_buffer : 4 * settings.window_size;
+  }
+
+  bool is_ready() {
+    if (buffer_.empty()) return false;
+    if constexpr (traits::has_ready_v<Selector>) {
+      Window w = make_window(buffer_.size());
+      return selector.ready(w, settings.window_size);
+    } else {
+      return buffer_.size() >= settings.window_size;
+    }
+  }
+
+  // The window of the first n buffered frames, registered to `ref` (the origin, or the keyframe
+  // before it when backtracking).
+  Window make_window(std::size_t n, const Reference& ref) {
+    std::vector<WindowFrame> frames;
+    frames.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& f = *buffer_[i].features;
+      frames.push_back({buffer_[i].frame.index, buffer_[i].frame.timestamp_s, f.sharpness, f.size()});
+    }
+    return Window(
+        ref.frame_index, std::move(frames),
+        [this, features = ref.features](std::size_t pos) { return register_position(*features, pos); },
+        [this](std::size_t a, std::size_t b) { return register_pair(a, b); });
+  }
+  Window make_window(std::size_t n) { return make_window(n, reference_of(*origin_)); }
+
+  Evaluation register_position(const Features& ref, std::size_t pos) {
+    Entry& cand = buffer_[pos];
+    cand.last_result = register_timed(ref, *cand.features, &times_);
+    cand.last_eval = Evaluation{cand.last_result.valid, cand.last_result.inliers, cand.last_result.T_origin_candidate};
+    return *cand.last_eval;
+  }
+
+  // Window::relate: frame b of the window registered to frame a (a selector's check).
+  Evaluation register_pair(std::size_t a, std::size_t b) {
+    const RigidResult r = register_timed(*buffer_[a].features, *buffer_[b].features, &times_);
+    return Evaluation{r.valid, r.inliers, r.T_origin_candidate};
+  }
+
+  RigidResult register_timed(const Features& origin, const Features& candidate, StageTimes* times) {
+    const auto t0 = Clock::now();
+    Correspondences c;
+    if constexpr (traits::gives_correspondences_v<Matcher, Features>) {
+      c = matcher.match(origin, candidate);
+    } else {
+      const std::vector<Match> matches = matcher.match(origin, candidate);
+      c = lift_matches(origin, candidate, matches);
+    }
+    const auto t1 = Clock::now();
+    RigidResult r;
+    if constexpr (traits::has_frame_estimate_v<Estimator, Features>)
+      r = estimator.estimate(c, origin, candidate);
+    else
+      r = estimator.estimate(c);
+    if (times) {
+      times->matching_s += std::chrono::duration<double>(t1 - t0).count();
+      times->ransac_s += seconds_since(t1);
+      ++times->registrations;
+    }
+    return r;
+  }
+
+  // Lets the selector decide on window `w` and records the decision.
+  Selection decide(Window& w, StepOutput& out, bool backtrack) {
+    const double reg_before = times_.matching_s + times_.ransac_s;
+    const auto t0 = Clock::now();
+    Selection sel = selector.select(w);
+    times_.selection_s += seconds_since(t0) - (times_.matching_s + times_.ransac_s - reg_before);
+
+    WindowRecord rec;
+    rec.origin_frame_index = w.origin_frame_index();
+    rec.backtrack = backtrack;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      rec.frame_indices.push_back(w.frame(i).frame_index);
+      rec.inliers.push_back(w.result(i) ? w.result(i)->inliers : -1);
+      rec.valid.push_back(w.result(i) ? w.result(i)->valid : false);
+    }
+    if (sel.chosen && (*sel.chosen >= w.size() || !w.result(*sel.chosen) || !w.result(*sel.chosen)->valid))
+      throw InvalidArgument("selector '" + selector_name() + "' chose a frame it did not register validly");
+    if (sel.chosen) rec.chosen_frame_index = w.frame(*sel.chosen).frame_index;
+    rec.selection = sel;
+    out.windows.push_back(std::move(rec));
+    return sel;
+  }
+
+  // Window position p becomes the origin, registered to `ref`: the origin or, when
+  // `backtracked`, the keyframe before it. The frames before p leave unselected.
+  void advance(StepOutput& out, std::size_t p, const Reference& ref, bool backtracked) {
+    for (std::size_t i = 0; i < p; ++i) release_entry(buffer_[i], out, false);
+    Entry chosen = std::move(buffer_[p]);
+    buffer_.erase(buffer_.begin(), buffer_.begin() + std::ptrdiff_t(p) + 1);
+    chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
+    // After a backtrack the reference stays the keyframe before the next origin: the dead end
+    // is not one to return to.
+    previous_ = backtracked ? ref : reference_of(*origin_);
+    release_entry(*origin_, out, true, /*as_origin=*/true);
+    origin_ = std::move(chosen);
+    for (auto& e : buffer_) e.last_eval.reset();
+    emit_keyframe(out, false, ref.frame_index);
+  }
+
+  // Decides on the current window and advances the origin (or backtracks, or breaks the segment).
+  void step(StepOutput& out, bool at_end) {
+    // The window is what is buffered: at most N frames, except for a selector with its own
+    // ready() (manual), which may look further, up to max_buffer.
+    const std::size_t n = traits::has_ready_v<Selector> ? buffer_.size() : std::min(buffer_.size(), settings.window_size);
+    Window w = make_window(n);
+    Selection sel = decide(w, out, false);
+
+    if (sel.chosen) {
+      if (pending_start_) {  // the segment's first registration: its origin becomes a keyframe
+        emit_keyframe(out, true);
+        pending_start_ = false;
+      }
+      advance(out, *sel.chosen, reference_of(*origin_), /*backtracked=*/false);
+      return;
+    }
+    if (settings.backtrack && selector_backtracks() && !pending_start_ && previous_ &&
+        sel.rule != Selection::Rule::kEnd) {
+      // A dead end: the keyframe before the origin may still reach the frames after it.
+      Window back = make_window(n, *previous_);
+      const Selection bsel = decide(back, out, true);
+      if (bsel.chosen) {
+        ++times_.backtracks;
+        const Reference ref = *previous_;
+        advance(out, *bsel.chosen, ref, /*backtracked=*/true);
+        return;
+      }
+    }
+    if (sel.rule == Selection::Rule::kEnd) {
+      for (auto& e : buffer_) release_entry(e, out, false);
+      buffer_.clear();
+      return;
+    }
+    if (pending_start_) {
+      // A segment starts only at a frame that registers to a frame of its window: this one
+      // does not, so it is dropped and the next frame is tried (no new break is declared).
+      Entry dropped = std::move(*origin_);
+      origin_.reset();
+      release_entry(dropped, out, false);
+      start_segment(out);
+      return;
+    }
+    if (at_end) {
+      // Nothing left registers to the origin: the remaining frames stay unregistered.
+      for (auto& e : buffer_) release_entry(e, out, false);
+      buffer_.clear();
+      return;
+    }
+    // Tracking break: the segment ends at the origin; a new one starts at the next frame
+    // that can be registered, placed at the last known pose (its relation to the previous
+    // segment is unknown).
+    out.breaks.push_back({origin_->frame.index, segment_ + 1});
+    last_pose_ = origin_->pose;
+    release_entry(*origin_, out, true, true);
+    origin_.reset();
+    previous_.reset();
+    ++segment_;
+    start_segment(out);
+  }
+
+  void start_segment(StepOutput& out) {
+    while (!buffer_.empty() && buffer_.front().features->size() < settings.min_features) {
+      release_entry(buffer_.front(), out, false);
+      buffer_.pop_front();
+    }
+    previous_.reset();  // a segment's first keyframe has none before it
+    if (buffer_.empty()) return;
+    origin_ = std::move(buffer_.front());
+    buffer_.pop_front();
+    origin_->pose = last_pose_;
+    origin_->last_result = RigidResult{};
+    pending_start_ = true;  // a keyframe once it registers to a frame of its window
+    for (auto& e : buffer_) e.last_eval.reset();
+  }
+
+  void emit_keyframe(StepOutput& out, bool segment_start, std::optional<std::size_t> reference = std::nullopt) {
+    KeyframeEvent k;
+    k.reference_frame_index = reference;
+    k.frame = origin_->frame;
+    if (!settings.keep_keyframe_pixels) {
+      k.frame.color = {};
+      k.frame.depth = {};
+      k.frame.storage.reset();
+    }
+    k.T_world_camera = origin_->pose;
+    k.segment = segment_;
+    k.segment_start = segment_start;
+    k.registration = origin_->last_result;
+    k.registration.inlier_indices.clear();
+    out.keyframes.push_back(std::move(k));
+    origin_->selected = true;
+    origin_->segment = segment_;
+  }
+
+  // A frame leaves the pipeline: its record is final and its features are released.
+  void release_entry(Entry& e, StepOutput& out, bool selected, bool as_origin = false) {
+    FrameRecord r;
+    r.frame_index = e.frame.index;
+    r.timestamp_s = e.frame.timestamp_s;
+    if (e.last_eval) r.inliers = e.last_eval->inliers, r.valid = e.last_eval->valid;
+    if (as_origin && e.selected && e.last_result.correspondences > 0)
+      r.inliers = e.last_result.inliers, r.valid = e.last_result.valid;
+    r.selected = selected && e.selected;
+    r.sharpness = e.features ? e.features->sharpness : 0.0;
+    r.features = e.features ? e.features->size() : 0;
+    r.segment = e.selected ? e.segment : (origin_ ? segment_ : -1);
+    out.frames.push_back(r);
+    store.release(e.frame.index);
+    e.frame = Frame{};
+  }
+
+  bool selector_backtracks() const { return traits::selector_backtracks(selector); }
+  std::string selector_name() const { return traits::name_of(selector); }
+
+  std::deque<Entry> buffer_;
+  std::optional<Entry> origin_;
+  std::optional<Reference> previous_;
+  Pose last_pose_ = Pose::Identity();
+  int segment_ = 0;
+  bool pending_start_ = false;
+  StageTimes times_;
+};
+
+}  // namespace ifs

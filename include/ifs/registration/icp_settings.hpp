@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// Settings of the ICP estimators: IcpSettings, the per-estimator settings and CovarianceSource.
+#pragma once
+
+#include <ifs/registration/point_cloud.hpp>
+
+namespace ifs {
+
+/// Settings every ICP estimator shares. Distances in metres, angles in radians.
+struct IcpSettings {
+  int max_iterations = 50;
+  /// Pairs farther apart than this (after applying the current estimate) are outliers.
+  double max_correspondence_distance_m = 0.08;
+  /// Coarse to fine: iterations first accept pairs up to this distance; each time they converge
+  /// the distance shrinks by `correspondence_distance_decay`, down to
+  /// max_correspondence_distance_m, where convergence ends the registration. Widens the basin
+  /// where the start leaves surfaces farther apart than the final distance (they would
+  /// otherwise slide together a few mm per iteration, or not at all). 0: off.
+  double initial_correspondence_distance_m = 0.25;
+  double correspondence_distance_decay = 0.7;
+  /// Converged when one iteration changes the pose by less than both of these.
+  double convergence_rotation_rad = 1e-4;
+  double convergence_translation_m = 1e-4;
+  // ---- validity of the result ----
+  /// Fraction of the candidate's points with an origin neighbour within the maximum
+  /// correspondence distance at the result; less is "too little overlap".
+  /// (7-Scenes pairs up to 30 frames apart: 0.95-0.99; unrelated views that ICP dragged into
+  /// a local minimum: 0.2-0.63.)
+  double min_overlap_fraction = 0.7;
+  int min_correspondences = 30;  ///< fewer matched pairs at any iteration: invalid
+  /// Bound on the RMS residual at the result: the point-to-plane distance where the origin has
+  /// normals (or GICP covariances), else the point-to-point distance (which, between two
+  /// sparse samplings of a surface, is about half the point spacing: loosen this for clouds
+  /// without normals). 7-Scenes (Kinect v1) pairs: 8-14 mm.
+  double max_rmse_m = 0.015;
+  bool require_convergence = true;  ///< not converged within max_iterations: invalid
+  /// Degenerate geometry (one plane, two parallel planes, a cylinder: surfaces that slide along
+  /// each other): at the result, the smallest eigenvalue of the point-to-plane information
+  /// matrix sum J J^T (J = [p x n; n], origin normals, per matched pair, divided by the
+  /// pair count) below this is invalid. Checked where the origin has normals, and every
+  /// Gauss-Newton step is refused below it.
+  double min_constraint_eigenvalue = 1e-3;
+  // ---- Kinect depth-noise weights ----
+  /// Weight each pair by 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2) with the axial noise
+  /// sigma(z) = depth_noise_base_m + depth_noise_m_per_m2 * (z - depth_noise_offset_m)^2
+  /// (Nguyen, Izadi and Lovell 2012), z the depth of each point in its own camera frame.
+  bool depth_weighted = false;
+  double depth_noise_base_m = 0.0012;
+  double depth_noise_m_per_m2 = 0.0019;
+  double depth_noise_offset_m = 0.4;
+  /// Clouds register_frames builds (both frames: point budget, sampling, normals).
+  CloudSettings cloud;
+};
+
+struct IcpPointToPointSettings : IcpSettings {
+  IcpPointToPointSettings() { max_iterations = 100; }  // linear convergence: slow along sliding surfaces
+};
+
+struct IcpPointToPlaneSettings : IcpSettings {};
+
+/// Where GICP's plane-to-plane covariances come from.
+enum class CovarianceSource {
+  /// From each point's normal (covariances_from_normals): with cloud_from_depth, the organised
+  /// normal of the depth image (points without one are dropped from the cloud), as in Segal et
+  /// al. 2009. No KD-tree or neighbour search. A cloud without normals falls back to kKnn.
+  kNormals,
+  /// From the covariance of each point's covariance_neighbours nearest neighbours in the
+  /// cloud (estimate_covariances<Index>): a KD-tree and a k-NN search per point.
+  kKnn,
+};
+
+struct GeneralizedIcpSettings : IcpSettings {
+  /// The organised normals of GICP's clouds from a 17x17-pixel window sampled every 4th pixel
+  /// (the same 25 samples as the 9x9 / 2 default): with eps = 1e-3 the 9x9 window's noisier
+  /// normals left GICP unsettled on 12% of the 7-Scenes benchmark pairs (refused, mostly
+  /// at the iteration cap; 100 iterations no better), the wider one on 6%, as the k-NN covariances
+  /// (BENCHMARK.md, "Registration against the packaged peers").
+  GeneralizedIcpSettings() {
+    cloud.normal_radius_px = 8;
+    cloud.normal_step_px = 4;
+  }
+  CovarianceSource covariance_source = CovarianceSource::kNormals;
+  int covariance_neighbours = 20;   ///< k of the k-nearest-neighbour covariances (kKnn)
+  /// Variance along the normal, against 1 along the plane (Segal et al.'s epsilon): small makes
+  /// each point a plane (plane-to-plane), 1 a point (point-to-point).
+  double covariance_epsilon = 1e-3;
+};
+
+}  // namespace ifs

@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// RANSAC over 3D-3D correspondences with SVD hypotheses: the registration of the IFS paper
+// (Section III.C): random samples of four matched pairs, a rigid hypothesis by SVD, inliers
+// within a distance threshold, the hypothesis with most inliers kept, then a least-squares SVD
+// refit on all its inliers.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include <ifs/core/error.hpp>
+#include <ifs/registration/rigid.hpp>
+#include <ifs/registration/rigid_result.hpp>
+
+namespace ifs {
+
+/// Settings of RansacSvdEstimator. Distances in metres.
+struct RansacSettings {
+  double inlier_threshold_m = 0.04;  ///< the published sweet spot is 30-65 mm
+  int max_iterations = 500;          ///< hypotheses drawn at most
+  bool adaptive = true;              ///< stop once `confidence` of an all-inlier sample is reached
+  double confidence = 0.999;
+  int sample_size = 4;               ///< points per hypothesis: 4 as published, 3 is the minimum
+  int min_inliers = 12;              ///< fewer inliers is an invalid result
+  double min_sample_spread_m = 0.01; ///< a sample whose 2nd principal extent is below this is degenerate
+  int refit_rounds = 2;              ///< least-squares refits on the inliers (each re-selects them)
+  /// Weight the refit by the Kinect's axial depth noise, sigma(z) = depth_noise_m_per_m2 * z^2
+  /// (Khoshelham and Elberink 2012): w = 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2).
+  bool depth_weighted_refit = false;
+  double depth_noise_m_per_m2 = 0.0015;
+  /// After the least-squares refit, iteratively reweighted SVD refits on the same inliers with
+  /// Cauchy weights w = 1 / (1 + (r / robust_scale_m)^2): the inlier set (and count) stays the
+  /// one the threshold defines, but residuals near the threshold pull less. 0 turns it off.
+  double robust_scale_m = 0.0;
+  int robust_rounds = 5;
+  std::uint64_t seed = 0x1f5eedULL;  ///< each estimate() starts from this seed: same input, same output
+};
+
+/// RANSAC + SVD rigid estimator: a RigidEstimator (pipeline/contracts.hpp). Its results have
+/// method "ransac".
+class RansacSvdEstimator {
+ public:
+  RansacSettings settings;
+
+  RansacSvdEstimator() = default;
+  explicit RansacSvdEstimator(RansacSettings s) : settings(s) {}
+
+  RigidResult estimate(const Correspondences& c) const {
+    check_settings();
+    RigidResult r;
+    r.method = "ransac";
+    const int n = int(c.size());
+    r.correspondences = n;
+    if (c.origin.size() != c.candidate.size()) throw InvalidArgument("Correspondences: origin and candidate sizes differ");
+    if (n < settings.sample_size || n < settings.min_inliers) {
+      r.failure = "too few correspondences";
+      return r;
+    }
+    const double thr2 = settings.inlier_threshold_m * settings.inlier_threshold_m;
+    std::mt19937_64 rng(settings.seed);
+    std::vector<int> sample(std::size_t(settings.sample_size));
+    int best_count = 0;
+    Pose best = Pose::Identity();
+    int max_iter = settings.max_iterations;
+    int degenerate = 0;
+    int it = 0;
+    for (; it < max_iter; ++it) {
+      draw_sample(rng, n, sample);
+      if (is_degenerate(c, sample)) {
+        // Degenerate draws do not count towards the budget, up to a bound that keeps it finite.
+        if (++degenerate < 10 * settings.max_iterations) --it;
+        continue;
+      }
+      const auto T = fit_rigid(c, &sample);
+      if (!T) continue;
+      const int count = count_inliers(c, *T, thr2);
+      if (count > best_count) {
+        best_count = count;
+        best = *T;
+        if (settings.adaptive) max_iter = std::min(max_iter, adaptive_iterations(best_count, n));
+      }
+    }
+    r.iterations = it;
+    if (best_count < settings.sample_size) {
+      r.failure = "no non-degenerate hypothesis";
+      return r;
+    }
+    // Least-squares SVD refit on all inliers of the best hypothesis.
+    Pose T = best;
+    std::vector<int> inl = inliers_of(c, T, thr2);
+    std::vector<double> weights;
+    if (settings.depth_weighted_refit) {
+      weights.resize(c.size());
+      const double k = settings.depth_noise_m_per_m2;
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const double so = k * c.origin[i].z() * c.origin[i].z(), sc = k * c.candidate[i].z() * c.candidate[i].z();
+        weights[i] = 1.0 / (so * so + sc * sc + 1e-12);
+      }
+    }
+    for (int round = 0; round < settings.refit_rounds; ++round) {
+      const auto refit = fit_rigid(c, &inl, weights.empty() ? nullptr : &weights);
+      if (!refit) break;
+      std::vector<int> next = inliers_of(c, *refit, thr2);
+      if (next.size() < inl.size()) break;  // never trade inliers away
+      T = *refit;
+      const bool same = next == inl;
+      inl = std::move(next);
+      if (same) break;
+    }
+    if (settings.robust_scale_m > 0.0 && inl.size() >= 3) {
+      const double s2 = settings.robust_scale_m * settings.robust_scale_m;
+      std::vector<double> w(c.size(), 0.0);
+      for (int round = 0; round < settings.robust_rounds; ++round) {
+        for (int i : inl) {
+          const double r2 = (c.origin[std::size_t(i)] - T * c.candidate[std::size_t(i)]).squaredNorm();
+          w[std::size_t(i)] = (weights.empty() ? 1.0 : weights[std::size_t(i)]) / (1.0 + r2 / s2);
+        }
+        const auto refit = fit_rigid(c, &inl, &w);
+        if (!refit) break;
+        T = *refit;
+      }
+    }
+    r.T_origin_candidate = T;
+    r.inliers = int(inl.size());
+    double sse = 0.0;
+    for (int i : inl) sse += (c.origin[std::size_t(i)] - T * c.candidate[std::size_t(i)]).squaredNorm();
+    r.inlier_rmse_m = inl.empty() ? 0.0 : std::sqrt(sse / double(inl.size()));
+    r.inlier_indices = std::move(inl);
+    r.valid = r.inliers >= settings.min_inliers;
+    if (!r.valid) r.failure = "too few inliers";
+    return r;
+  }
+
+ private:
+  void check_settings() const {
+    if (settings.sample_size < 3) throw InvalidArgument("RANSAC sample_size must be at least 3");
+    if (!(settings.inlier_threshold_m > 0.0)) throw InvalidArgument("RANSAC inlier threshold must be positive");
+    if (settings.max_iterations < 1) throw InvalidArgument("RANSAC needs at least one iteration");
+    if (!(settings.confidence > 0.0 && settings.confidence < 1.0))
+      throw InvalidArgument("RANSAC confidence must be in (0, 1)");
+  }
+
+  // Distinct indices by partial Fisher-Yates on the fly; rng() % n keeps the sequence the same
+  // on every standard library (std::uniform_int_distribution is implementation-defined).
+  static void draw_sample(std::mt19937_64& rng, int n, std::vector<int>& sample) {
+    for (std::size_t k = 0; k < sample.size(); ++k) {
+      int idx;
+      bool dup;
+      do {
+        idx = int(rng() % std::uint64_t(n));
+        dup = false;
+        for (std::size_t j = 0; j < k; ++j) dup |= sample[j] == idx;
+      } while (dup);
+      sample[k] = idx;
+    }
+  }
+
+  // Near-collinear or coincident samples fix no rotation: reject them when the second
+  // principal extent of either side is below min_sample_spread_m.
+  bool is_degenerate(const Correspondences& c, const std::vector<int>& s) const {
+    const double min_var = settings.min_sample_spread_m * settings.min_sample_spread_m;
+    for (const auto* side : {&c.origin, &c.candidate}) {
+      Eigen::Vector3d m = Eigen::Vector3d::Zero();
+      for (int i : s) m += (*side)[std::size_t(i)];
+      m /= double(s.size());
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (int i : s) {
+        const Eigen::Vector3d d = (*side)[std::size_t(i)] - m;
+        C += d * d.transpose();
+      }
+      C /= double(s.size());
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C, Eigen::EigenvaluesOnly);
+      if (es.eigenvalues()(1) < min_var) return true;  // ascending: (1) is the middle one
+    }
+    return false;
+  }
+
+  static int count_inliers(const Correspondences& c, const Pose& T, double thr2) {
+    int k = 0;
+    const Eigen::Matrix3d R = T.linear();
+    const Eigen::Vector3d t = T.translation();
+    for (std::size_t i = 0; i < c.size(); ++i) k += (c.origin[i] - (R * c.candidate[i] + t)).squaredNorm() <= thr2;
+    return k;
+  }
+
+  static std::vector<int> inliers_of(const Correspondences& c, const Pose& T, double thr2) {
+    std::vector<int> out;
+    const Eigen::Matrix3d R = T.linear();
+    const Eigen::Vector3d t = T.translation();
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if ((c.origin[i] - (R * c.candidate[i] + t)).squaredNorm() <= thr2) out.push_back(int(i));
+    return out;
+  }
+
+  // Iterations for `confidence` that one sample is all inliers, at inlier ratio w = k / n.
+  int adaptive_iterations(int k, int n) const {
+    const double w = double(k) / double(n);
+    const double p_good = std::pow(w, settings.sample_size);
+    if (p_good >= 1.0) return 1;
+    if (p_good <= 0.0) return settings.max_iterations;
+    const double iters = std::log(1.0 - settings.confidence) / std::log(1.0 - p_good);
+    return int(std::min<double>(settings.max_iterations, std::ceil(iters)));
+  }
+};
+
+}  // namespace ifs

@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// RigidResult: what every RigidEstimator (RANSAC, the ICP family, the hybrid) returns.
+#pragma once
+
+#include <vector>
+
+#include <ifs/core/pose.hpp>
+
+namespace ifs {
+
+/// Outcome of a registration. T_origin_candidate maps candidate-frame points into the origin
+/// frame: p_origin = T_origin_candidate * p_candidate.
+struct RigidResult {
+  Pose T_origin_candidate = Pose::Identity();
+  bool valid = false;
+  int inliers = 0;
+  int correspondences = 0;
+  double inlier_rmse_m = 0.0;
+  int iterations = 0;
+  std::vector<int> inlier_indices;
+  const char* failure = "";  ///< why the result is invalid ("" when valid)
+  const char* method = "";  ///< the estimator path that produced it ("ransac", "icp", "ransac+icp", ...)
+};
+
+}  // namespace ifs

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// config_to_json: a PipelineConfig as run.json's parameters block.
+#include <nlohmann/json.hpp>
+
+#include <ifs/odometry/odometry.hpp>
+
+namespace ifs {
+
+namespace {
+template <class T>
+nlohmann::json or_null(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+std::string config_to_json(const PipelineConfig& c) {
+  const SourceConfig& s = c.source;
+  const nlohmann::json j = {{"selector", c.selector},
+                            {"window", c.window},
+                            {"features", c.features},
+                            {"max_features", c.max_features},
+                            {"max_depth_step", c.max_depth_step},
+                            {"orb_fast_threshold", c.orb_fast_threshold},
+                            {"matcher", c.matcher},
+                            {"ratio", c.ratio},
+                            {"mutual", c.mutual},
+                            {"ransac_threshold_m", c.ransac_threshold_m},
+                            {"ransac_iterations", c.ransac_iterations},
+                            {"min_inliers", c.min_inliers},
+                            {"depth_weighted", c.depth_weighted},
+                            {"robust_scale_m", c.robust_scale_m},
+                            {"selector_stride", c.selector_stride},
+                            {"verify", c.verify.enabled},
+                            {"verify_translation_m", c.verify.translation_m},
+                            {"verify_rotation_deg", c.verify.rotation_deg},
+                            {"verify_witnesses", c.verify.max_witnesses},
+                            {"backtrack", c.backtrack},
+                            {"keyframes_file", c.keyframes_file},
+                            {"sharpness_level", c.sharpness_level},
+                            {"first", s.first},
+                            {"last", or_null(s.last)},
+                            {"stride", s.stride},
+                            {"gait_blur", or_null(s.gait_blur)},
+                            {"min_depth_m", or_null(s.min_depth_m)},
+                            {"max_depth_m", or_null(s.max_depth_m)},
+                            {"depth_filter", s.depth_filter},
+                            {"voxel_m", c.voxel_m},
+                            {"map", c.map},
+                            {"full_matrix", c.full_matrix},
+                            {"estimator", c.estimator},
+                            {"correspondence", c.correspondence},
+                            {"klt_mode", c.klt_mode},
+                            {"dense", c.dense},
+                            {"dense_points", c.dense_points}};
+  return j.dump();
+}
+
+}  // namespace ifs

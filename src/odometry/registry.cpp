@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// The registries of built-in selectors and estimators: one line each.
+#include <ifs/odometry/registry.hpp>
+
+#include <ifs/core/error.hpp>
+#include <ifs/io/keyframe_list.hpp>
+#include <ifs/pipeline/selectors.hpp>
+#include <ifs/registration/dense.hpp>
+#include <ifs/registration/icp.hpp>
+#include <ifs/registration/ransac.hpp>
+
+namespace ifs {
+
+namespace {
+
+StrideSelector stride_selector(const PipelineConfig& c) {
+  if (c.selector_stride == 0) throw InvalidArgument("--selector-stride must be at least 1");
+  return StrideSelector{c.selector_stride};
+}
+
+ManualSelector manual_selector(const PipelineConfig& c) {
+  if (c.keyframes_file.empty()) throw InvalidArgument("--selector manual needs --keyframes FILE (frame indices)");
+  return ManualSelector{read_keyframe_list(c.keyframes_file)};
+}
+
+// A dense estimator (ICP from identity) or, as `hybrid`, RANSAC refined by it.
+template <class Dense>
+EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
+  Dense d;
+  d.settings.cloud.max_points = c.dense_points;
+  EstimatorParts parts;
+  parts.estimator = AnyRigidEstimator(DenseEstimator<Dense>(d, RansacSvdEstimator(c.ransac_settings()), mode));
+  parts.make_cloud = [d](const Frame& f) { return std::make_shared<const PreparedCloud>(d.make_cloud(f)); };
+  return parts;
+}
+
+EstimatorParts hybrid_parts(const PipelineConfig& c) {
+  if (c.dense == "icp") return dense_parts<IcpPointToPoint>(c, DenseMode::kHybrid);
+  if (c.dense == "plane-icp") return dense_parts<IcpPointToPlane>(c, DenseMode::kHybrid);
+  if (c.dense == "gicp") return dense_parts<GeneralizedIcp>(c, DenseMode::kHybrid);
+  throw InvalidArgument("--dense '" + c.dense + "': expected icp, plane-icp or gicp");
+}
+
+}  // namespace
+
+const std::vector<SelectorEntry>& selector_registry() {
+  static const std::vector<SelectorEntry> entries = {
+      {"ifs", [](const PipelineConfig& c) { return AnyFrameSelector(IfsSelector{c.verify}); }},
+      {"consecutive", [](const PipelineConfig&) { return AnyFrameSelector(ConsecutiveSelector{}); }},
+      {"stride", [](const PipelineConfig& c) { return AnyFrameSelector(stride_selector(c)); }},
+      {"manual", [](const PipelineConfig& c) { return AnyFrameSelector(manual_selector(c)); }},
+      {"sharpness", [](const PipelineConfig& c) { return AnyFrameSelector(SharpnessSelector{c.sharpness_level}); }},
+  };
+  return entries;
+}
+
+const std::vector<EstimatorEntry>& estimator_registry() {
+  static const std::vector<EstimatorEntry> entries = {
+      {"ransac", [](const PipelineConfig& c) { return EstimatorParts{AnyRigidEstimator(RansacSvdEstimator(c.ransac_settings())), {}}; }},
+      {"icp", [](const PipelineConfig& c) { return dense_parts<IcpPointToPoint>(c, DenseMode::kDenseOnly); }},
+      {"plane-icp", [](const PipelineConfig& c) { return dense_parts<IcpPointToPlane>(c, DenseMode::kDenseOnly); }},
+      {"gicp", [](const PipelineConfig& c) { return dense_parts<GeneralizedIcp>(c, DenseMode::kDenseOnly); }},
+      {"hybrid", hybrid_parts},
+  };
+  return entries;
+}
+
+}  // namespace ifs

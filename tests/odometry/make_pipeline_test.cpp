@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// make_pipeline, the registries and run_odometry on the real 7-Scenes frames.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <ifs/core/error.hpp>
+#include <ifs/odometry/odometry.hpp>
+#include <ifs/odometry/registry.hpp>
+#include <ifs/opencv/feature_extractor.hpp>
+#include <ifs/pipeline/feature_store.hpp>
+#include <ifs/pipeline/pipeline.hpp>
+#include <ifs/pipeline/selectors.hpp>
+#include <ifs/registration/brute_force_matcher.hpp>
+
+#include "test_data.hpp"
+
+namespace ifs {
+namespace {
+
+std::string error_of(const PipelineConfig& c) {
+  try {
+    make_pipeline(c);
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MakePipeline, BadNamesAreRejectedWithTheRegistryNames) {
+  PipelineConfig c;
+  c.selector = "best";
+  EXPECT_EQ(error_of(c), "--selector 'best': expected ifs, consecutive, stride, manual or sharpness");
+  c = {};
+  c.estimator = "ndt";
+  EXPECT_EQ(error_of(c), "--estimator 'ndt': expected ransac, icp, plane-icp, gicp or hybrid");
+  c = {};
+  c.estimator = "hybrid";
+  c.dense = "ndt";
+  EXPECT_EQ(error_of(c), "--dense 'ndt': expected icp, plane-icp or gicp");
+  c = {};
+  c.matcher = "kd";
+  EXPECT_EQ(error_of(c), "--matcher 'kd': expected bf or flann");
+  c = {};
+  c.window = 0;
+  EXPECT_EQ(error_of(c), "--window must be at least 1");
+  c = {};
+  c.selector = "manual";
+  EXPECT_EQ(error_of(c), "--selector manual needs --keyframes FILE (frame indices)");
+}
+
+TEST(MakePipeline, RegistriesNameEveryBuiltIn) {
+  EXPECT_EQ(registry_names(selector_registry()), "ifs, consecutive, stride, manual or sharpness");
+  EXPECT_EQ(registry_names(estimator_registry()), "ransac, icp, plane-icp, gicp or hybrid");
+}
+
+TEST(MakePipeline, TheManualListKeepsItsNoBacktrackingThroughTheRuntimeSeam) {
+  const auto list = test::scratch("make_pipeline_manual") / "keyframes.txt";
+  std::ofstream(list) << "0\n10\n";
+  PipelineConfig c;
+  c.selector = "manual";
+  c.keyframes_file = list.string();
+  EXPECT_FALSE(make_pipeline(c).selector.backtracks);
+  c.selector = "ifs";
+  EXPECT_TRUE(make_pipeline(c).selector.backtracks);
+}
+
+TEST(MakePipeline, ConfigJsonHasEveryOptionByName) {
+  PipelineConfig c;
+  c.source.last = 99;
+  const auto j = nlohmann::json::parse(config_to_json(c));
+  EXPECT_EQ(j.at("selector"), "ifs");
+  EXPECT_EQ(j.at("window"), 30);
+  EXPECT_EQ(j.at("last"), 99);
+  EXPECT_TRUE(j.at("gait_blur").is_null());
+  EXPECT_EQ(j.at("estimator"), "ransac");
+  EXPECT_EQ(j.at("verify"), true);
+}
+
+// The run-time composition is the typed one: the same keyframes and poses, bit for bit.
+TEST(RunOdometry, DefaultsEqualTheTypedPipelineOnRealFrames) {
+  PipelineConfig c;
+  c.map = false;
+  c.source.last = 89;
+  const std::string input = test::data("7scenes-seq").string();
+  auto src = open_input(input, c.source);
+  std::size_t progress_calls = 0;
+  OdometryCallbacks cb;
+  cb.progress = [&](std::size_t done, std::optional<std::size_t> total) {
+    ++progress_calls;
+    EXPECT_EQ(done, progress_calls);
+    ASSERT_TRUE(total.has_value());
+    EXPECT_EQ(*total, 90u);
+  };
+  const OdometryRun run = run_odometry(*src, c, cb);
+  EXPECT_EQ(run.frames_read, 90u);
+  EXPECT_EQ(progress_calls, 90u);
+  ASSERT_GE(run.trajectory.size(), 3u);
+
+  Pipeline<PushOnly, WindowFeatureStore<FeatureExtractor>, BruteForceMatcher, IfsSelector> typed(
+      {}, WindowFeatureStore<FeatureExtractor>(FeatureExtractor{}), {}, {}, {}, c.pipeline_settings());
+  auto src2 = open_input(input, c.source);
+  Trajectory t;
+  auto take = [&](const StepOutput& o) {
+    for (const auto& k : o.keyframes) t.push_back(k.frame.timestamp_s, k.T_world_camera);
+  };
+  while (auto f = src2->next()) take(typed.push(std::move(*f)));
+  take(typed.finish());
+  ASSERT_EQ(t.size(), run.trajectory.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(t[i].timestamp_s, run.trajectory[i].timestamp_s);
+    EXPECT_TRUE(t[i].T_world_camera.matrix() == run.trajectory[i].T_world_camera.matrix()) << "keyframe " << i;
+  }
+  EXPECT_EQ(typed.times().registrations, run.stages.registrations);
+}
+
+TEST(OpenInput, AMissingInputNamesIt) {
+  try {
+    open_input("/no/such/folder", {});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "/no/such/folder");
+  }
+}
+
+}  // namespace
+}  // namespace ifs
