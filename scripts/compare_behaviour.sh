@@ -27,8 +27,10 @@ build_at() {  # commit -> path of its ifs binary
     rm -rf "$src"
     mkdir -p "$src"
     git archive "$sha" | tar -x -C "$src"
+    local launcher=""
+    if command -v ccache >/dev/null; then launcher="-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"; fi
     cmake -S "$src" -B "$bin" -DCMAKE_BUILD_TYPE=Release -DIFS_BUILD_TESTS=OFF -DIFS_BUILD_EXAMPLES=OFF \
-      -DIFS_INSTALL=OFF >"$work/cmake-$sha.log"
+      -DIFS_INSTALL=OFF $launcher >"$work/cmake-$sha.log"
     cmake --build "$bin" -j"$(nproc)" --target ifs_cli >"$work/build-$sha.log"
   fi
   echo "$bin/bin/ifs"

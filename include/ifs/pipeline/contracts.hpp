@@ -69,6 +69,11 @@ template <class S>
 inline constexpr bool has_ground_truth_v = detected_convertible_v<const Trajectory*, source_ground_truth_t, S>;
 template <class S>
 inline constexpr bool is_frame_source_v = has_next_frame_v<S> && has_source_size_v<S> && has_ground_truth_v<S>;
+template <class P> using arrow_t = decltype(std::declval<P&>().operator->());
+/// A raw or smart pointer to a source (the pipeline calls source->next()).
+template <class P>
+inline constexpr bool is_source_pointer_v =
+    std::is_pointer_v<P> || !std::is_same_v<detail::Nonesuch, detected_t<arrow_t, P>>;
 
 // ---- FeatureStore -----------------------------------------------------------------------------
 // Required:

@@ -157,15 +157,14 @@ class Pipeline {
   static Reference reference_of(const Entry& e) { return {e.frame.index, e.features, e.pose}; }
 
   std::optional<Frame> next_frame() {
-    if constexpr (std::is_pointer_v<Source> || is_smart_pointer<Source>::value)
+    if constexpr (traits::is_source_pointer_v<Source>) {
+      static_assert(traits::check_frame_source<std::remove_reference_t<decltype(*source)>>());
       return source->next();
-    else
+    } else {
+      static_assert(traits::check_frame_source<Source>());
       return source.next();
+    }
   }
-  template <class T, class = void>
-  struct is_smart_pointer : std::false_type {};
-  template <class T>
-  struct is_smart_pointer<T, std::void_t<decltype(std::declval<T&>().operator->())>> : std::true_type {};
 
   std::size_t max_buffer() const {
     return settings.max_buffer ? settings.max_buffer : 4 * settings.window_size;

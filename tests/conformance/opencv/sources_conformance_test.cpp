@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // The folder sources on the real data, and the decorators and gait blur over them, enrolled in FrameSourceConformance.
+#include <unistd.h>
+
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -14,11 +16,12 @@
 
 namespace {
 
-/// The first 40 frames of 7scenes-seq, linked (not copied) into a scratch folder.
+/// The first 40 frames of 7scenes-seq, linked (not copied) into a scratch folder of this process
+/// (ctest runs each test in its own process, in parallel).
 std::string seven_scenes_40() {
   static const std::string folder = [] {
     namespace fs = std::filesystem;
-    const fs::path src = ifs::test::data("7scenes-seq"), dst = ifs::test::scratch("conformance-7scenes-40");
+    const fs::path src = ifs::test::data("7scenes-seq"), dst = ifs::test::scratch("conformance-7scenes-40-" + std::to_string(::getpid()));
     fs::create_symlink(src / "camera-intrinsics.txt", dst / "camera-intrinsics.txt");
     for (int i = 0; i < 40; ++i) {
       char stem[32];
