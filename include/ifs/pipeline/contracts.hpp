@@ -6,7 +6,7 @@
 // Each contract is a set of public traits in ifs::traits (C++17), checked by
 // traits::check_<contract><T>() with one readable static_assert message per missing member;
 // under C++20 the same traits are the concepts ifs::contract::<Contract>. This header includes
-// no implementation: each built-in policy asserts its own conformance where it is defined.
+// no implementation; the conformance suites (ifs/testing/*.hpp) check every built-in policy against it.
 #pragma once
 
 #include <cstddef>

@@ -18,27 +18,20 @@
 // but ICP's 3000-point lookups take twice as long with them (0.72 / 0.66 ms against 0.36 ms
 // per 3000 at 0.08 m), so a registration is 1.3-1.5x faster with KdTree3, which therefore
 // stays the default, in `ifs run` too. For full-resolution clouds pick a packaged index.
-// (The pipeline policies of dense_registration.hpp keep a PreparedCloud, i.e. KdTree3, per
+// (The pipeline policies of registration/dense.hpp keep a PreparedCloud, i.e. KdTree3, per
 // frame, so they take the default instances.)
 //
-// A NeighbourIndex `I` (the contract of pipeline/contracts.hpp; C++20: contract::NeighbourIndex) provides
-//   I idx;                          default-constructible; need not be copyable or movable
-//   idx.build(points);              indexes a const std::vector<Eigen::Vector3d>&, which the
-//                                   caller keeps alive and unchanged while idx is used
-//   idx.size()                      the number of indexed points (std::size_t)
-//   idx.nearest(q, max_d2, d2)      int: the nearest point with squared distance <= max_d2
-//                                   (its squared distance in double& d2), -1 when none
-//   idx.knn(q, k)                   std::vector<int>: the k nearest points, nearest first
-// for an Eigen::Vector3d q. Results are exact (no approximate search) and ties between
-// equidistant points go to the lower index, so every conforming index gives the same pairs,
-// hence the same registration; queries are const and may run on several threads.
+// The neighbour index is a NeighbourIndex (the contract is stated in pipeline/contracts.hpp):
+// exact results with ties to the lower index, so every conforming index gives the same pairs,
+// hence the same registration.
 // The index answers the per-iteration nearest-neighbour queries of ICP and, with
 // GeneralizedIcpSettings::covariance_source = kKnn, the k-nearest-neighbour queries of GICP's
 // covariances (estimate_covariances<Index>); by default GICP builds them from the organised
 // normals instead (covariances_from_normals), with no neighbour search.
 //
-// How a pipeline uses these. They are not RigidEstimator policies (ransac.hpp): they take two
-// frames (or two clouds) and an initial guess, not descriptor correspondences. A registration
+// How a pipeline uses these. They are not RigidEstimators themselves: they take two frames (or
+// two clouds) and an initial guess, not correspondences; registration/dense.hpp's
+// DenseEstimator is the RigidEstimator over them. A registration
 // stage built on them
 //   * builds the origin's cloud once per origin: `auto origin = est.make_prepared(frame)` (a
 //     BasicPreparedCloud<Index>: cloud, normals or covariances as the estimator needs, and
