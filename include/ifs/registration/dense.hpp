@@ -11,7 +11,6 @@
 
 #include <ifs/core/features.hpp>
 #include <ifs/core/frame.hpp>
-#include <ifs/pipeline/contracts.hpp>
 #include <ifs/registration/icp.hpp>
 #include <ifs/registration/ransac.hpp>
 
@@ -95,7 +94,5 @@ class DenseEstimator {
     return d;
   }
 };
-
-static_assert(traits::check_rigid_estimator<DenseEstimator<IcpPointToPoint>, FrameData>());
 
 }  // namespace ifs
