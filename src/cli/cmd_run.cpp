@@ -99,7 +99,18 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--max-depth-step", a->config.max_depth_step,
                  "Drop keypoints on depth edges: 3x3 depth spread above this fraction of z (0: off)")
       ->capture_default_str();
-  cmd->add_option("--orb-fast-threshold", a->config.orb_fast_threshold, "ORB's FAST corner threshold [gray levels]; lower finds corners on plain, low-contrast walls (the hallway: 7)")
+  cmd->add_option("--orb-fast-threshold", a->config.orb_fast_threshold,
+                 "ORB's FAST corner threshold [gray levels]; with --orb-detector grid the first pass per cell")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--orb-detector", a->config.orb_detector,
+                 "grid (FAST per grid cell, retried at --orb-fast-min-threshold where a cell has none; spread by a "
+                 "quadtree) | opencv (cv::ORB as is)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"grid", "opencv"}));
+  cmd->add_option("--orb-fast-min-threshold", a->config.orb_fast_min_threshold,
+                 "The grid detector's FAST threshold in cells where --orb-fast-threshold finds no corner "
+                 "(<= --orb-fast-threshold)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--matcher", a->config.matcher, "bf (brute force: fastest for binary descriptors) | flann (LSH / KD-tree)")->capture_default_str();

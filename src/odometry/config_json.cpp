@@ -22,6 +22,8 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"max_features", c.max_features},
                             {"max_depth_step", c.max_depth_step},
                             {"orb_fast_threshold", c.orb_fast_threshold},
+                            {"orb_detector", c.orb_detector},
+                            {"orb_fast_min_threshold", c.orb_fast_min_threshold},
                             {"matcher", c.matcher},
                             {"ratio", c.ratio},
                             {"mutual", c.mutual},

@@ -23,6 +23,7 @@
 #include <ifs/core/error.hpp>
 
 #include "depth_lookup.hpp"
+#include "grid_orb.hpp"
 
 namespace ifs {
 namespace {
@@ -75,6 +76,12 @@ void check_settings(const FeatureSettings& s) {
       if (!(s.orb_scale_factor > 1.0f)) fail("orb_scale_factor must be > 1");
       if (s.orb_levels < 1) fail("orb_levels must be >= 1");
       if (s.orb_fast_threshold < 0) fail("orb_fast_threshold must be >= 0");
+      if (s.orb_detector != OrbDetector::kGrid && s.orb_detector != OrbDetector::kOpenCv)
+        fail("orb_detector must be kGrid or kOpenCv");
+      if (s.orb_fast_min_threshold < 0) fail("orb_fast_min_threshold must be >= 0");
+      if (s.orb_detector == OrbDetector::kGrid && s.orb_fast_min_threshold > s.orb_fast_threshold)
+        fail("orb_fast_min_threshold (" + std::to_string(s.orb_fast_min_threshold) +
+             ") must be <= orb_fast_threshold (" + std::to_string(s.orb_fast_threshold) + ")");
       break;
     case FeatureType::kSift:
       if (!(s.sift_contrast_threshold > 0.0)) fail("sift_contrast_threshold must be > 0");
@@ -97,6 +104,15 @@ void check_settings(const FeatureSettings& s) {
 cv::Ptr<cv::Feature2D> make_detector(const FeatureSettings& s) {
   switch (s.type) {
     case FeatureType::kOrb:
+      if (s.orb_detector == OrbDetector::kGrid) {
+        detail::GridOrbParams p;
+        p.max_features = s.max_features;
+        p.scale_factor = s.orb_scale_factor;
+        p.levels = s.orb_levels;
+        p.fast_threshold = s.orb_fast_threshold;
+        p.fast_min_threshold = s.orb_fast_min_threshold;
+        return cv::makePtr<detail::GridOrb>(p);
+      }
       return cv::ORB::create(s.max_features, s.orb_scale_factor, s.orb_levels, 31, 0, 2,
                              cv::ORB::HARRIS_SCORE, 31, s.orb_fast_threshold);
     case FeatureType::kSift:

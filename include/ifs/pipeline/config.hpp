@@ -47,6 +47,8 @@ struct PipelineConfig {
   int max_features = FeatureSettings{}.max_features;
   float max_depth_step = FeatureSettings{}.max_depth_step;
   int orb_fast_threshold = FeatureSettings{}.orb_fast_threshold;
+  std::string orb_detector = orb_detector_name(FeatureSettings{}.orb_detector);  ///< grid | opencv
+  int orb_fast_min_threshold = FeatureSettings{}.orb_fast_min_threshold;
   std::string matcher = "bf";    ///< bf | flann
   float ratio = MatcherSettings{}.ratio;
   bool mutual = MatcherSettings{}.mutual;
@@ -93,12 +95,15 @@ struct PipelineConfig {
     ms.mutual = mutual;
     return ms;
   }
-  /// The feature extractor's settings (the type is parsed by the OpenCV adaptor).
+  /// The feature extractor's settings (the type is parsed by the OpenCV adaptor). Throws
+  /// InvalidArgument for an unknown orb_detector.
   FeatureSettings feature_settings() const {
     FeatureSettings fs;
     fs.max_features = max_features;
     fs.max_depth_step = max_depth_step;
     fs.orb_fast_threshold = orb_fast_threshold;
+    fs.orb_detector = parse_orb_detector(orb_detector);
+    fs.orb_fast_min_threshold = orb_fast_min_threshold;
     return fs;
   }
 };
