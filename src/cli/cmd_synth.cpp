@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -46,12 +47,34 @@ struct SynthHallwayArgs {
   int subframes = hallway::KinectModel{}.subframes;
   double exposure_ms = hallway::KinectModel{}.exposure_s * 1000.0;
   bool no_depth_noise = false;
-  double color_noise = hallway::KinectModel{}.color_noise;
+  std::optional<double> color_noise;
   std::optional<double> featureless_start_m;
-  double featureless_length_m = hallway::HallwaySpec{}.featureless_length_m;
+  std::optional<double> featureless_length_m;
+  // The variation knobs: a variant, then the single options over it.
+  std::string variant = "default";
+  std::optional<double> wall_contrast, scuff_density, poster_spacing_m, door_spacing_m, brightness, vignetting,
+      depth_noise_scale, wall_gray;
+  std::vector<double> wall_tint;
+  bool no_doors = false, no_lights = false, seeded_layout = false, fixed_layout = false;
+  bool print_spec = false;
   unsigned threads = 0;
   bool quiet = false;
 };
+
+/// An option's value out of range: InvalidArgument naming the option (the CLI exits 2).
+void check_option(bool ok, const char* option, const std::string& rule, double v) {
+  if (!ok) {
+    std::ostringstream m;
+    m << option << " must be " << rule << " (got " << v << ")";
+    throw InvalidArgument(m.str());
+  }
+}
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 std::string stamp(double t) {
   std::ostringstream s;
@@ -76,13 +99,14 @@ void write_png(const fs::path& p, const cv::Mat& m) {
   if (!out) throw InputError(p.string(), "write failed");
 }
 
-nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames) {
+nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames, const std::string& variant) {
   const auto& g = t.gait;
   const auto& h = t.hall;
   const auto& s = t.sensor;
   const double r2d = 180.0 / hallway::kPi;
   nlohmann::json j;
   j["trial"] = t.name;
+  j["variant"] = variant;
   j["speed_mps"] = g.speed_mps;
   j["seed"] = t.seed;
   j["frames"] = frames;
@@ -99,7 +123,17 @@ nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames) {
                   {"door_spacing_m", h.door_spacing_m},
                   {"poster_spacing_m", h.poster_spacing_m},
                   {"light_spacing_m", h.light_spacing_m},
-                  {"ceiling_tile_m", h.tile_m}};
+                  {"ceiling_tile_m", h.tile_m},
+                  {"featureless_length_m", h.featureless_length_m},
+                  {"doors", h.has_doors()},
+                  {"posters", h.has_posters()},
+                  {"ceiling_lights", h.ceiling_lights},
+                  {"wall_contrast", h.wall_contrast},
+                  {"scuff_density", h.scuff_density},
+                  {"wall_gray", h.wall_gray},
+                  {"wall_tint_r", h.wall_tint_r},
+                  {"wall_tint_b", h.wall_tint_b},
+                  {"seeded_layout", h.seeded_layout}};
   j["gait"] = {{"enabled", g.gait},
                {"stride_hz", g.stride_hz},
                {"roll_amplitude_deg", g.roll_amp_rad * r2d},
@@ -127,7 +161,13 @@ nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames) {
                  {"min_depth_m", s.min_depth_m},
                  {"max_depth_m", s.max_depth_m},
                  {"depth_noise", s.depth_noise},
-                 {"depth_sigma", "0.0012 + 0.0019 (z - 0.4)^2 m"},
+                 {"depth_sigma", format_number(s.noise_a_m) + " + " + format_number(s.noise_b) + " (z - " +
+                                     format_number(s.noise_c_m) + ")^2 m"},
+                 {"depth_noise_a_m", s.noise_a_m},
+                 {"depth_noise_b", s.noise_b},
+                 {"depth_noise_c_m", s.noise_c_m},
+                 {"brightness", s.brightness},
+                 {"vignetting", s.vignetting},
                  {"disparity_constant", s.disparity_constant},
                  {"depth_scale", s.depth_scale},
                  {"exposure_s", s.exposure_s},
@@ -138,17 +178,72 @@ nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames) {
 
 void run_synth_hallway(const SynthHallwayArgs& a) {
   hallway::HallwaySpec hall;
+  hallway::KinectModel sensor;
+  try {
+    hallway::apply_variant(a.variant, hall, sensor);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("--variant: ") + e.what());
+  }
   hall.length_m = a.length_m;
   if (a.featureless_start_m) hall.featureless_start_m = *a.featureless_start_m;
-  hall.featureless_length_m = a.featureless_length_m;
-  hallway::KinectModel sensor;
+  if (a.featureless_length_m) hall.featureless_length_m = *a.featureless_length_m;
   sensor.subframes = a.subframes;
   sensor.exposure_s = a.exposure_ms / 1000.0;
   sensor.depth_noise = !a.no_depth_noise;
-  sensor.color_noise = a.color_noise;
+  if (a.color_noise) sensor.color_noise = *a.color_noise;
+  // The single knobs override the variant; each checked here so that the error names the option.
+  if (a.wall_contrast) {
+    check_option(*a.wall_contrast >= 0.0 && std::isfinite(*a.wall_contrast), "--wall-contrast", ">= 0", *a.wall_contrast);
+    hall.wall_contrast = *a.wall_contrast;
+  }
+  if (a.scuff_density) {
+    check_option(*a.scuff_density >= 0.0 && *a.scuff_density <= 1.0, "--scuff-density", "in [0, 1]", *a.scuff_density);
+    hall.scuff_density = *a.scuff_density;
+  }
+  if (a.poster_spacing_m) {
+    check_option(*a.poster_spacing_m >= 0.0, "--poster-spacing", ">= 0 (0: no notice boards)", *a.poster_spacing_m);
+    hall.poster_spacing_m = *a.poster_spacing_m;
+  }
+  if (a.door_spacing_m) {
+    check_option(*a.door_spacing_m >= 0.0, "--door-spacing", ">= 0 (0: no doors)", *a.door_spacing_m);
+    hall.door_spacing_m = *a.door_spacing_m;
+  }
+  if (a.no_doors) hall.doors = false;
+  if (a.no_lights) hall.ceiling_lights = false;
+  if (a.seeded_layout && a.fixed_layout) throw InvalidArgument("--seeded-layout and --fixed-layout exclude each other");
+  if (a.seeded_layout) hall.seeded_layout = true;
+  if (a.fixed_layout) hall.seeded_layout = false;
+  if (a.wall_gray) {
+    check_option(*a.wall_gray >= 0.0 && *a.wall_gray <= 1.0, "--wall-gray", "in [0, 1]", *a.wall_gray);
+    hall.wall_gray = *a.wall_gray;
+  }
+  if (!a.wall_tint.empty()) {
+    for (double v : a.wall_tint) check_option(v > 0.0 && v <= 2.0, "--wall-tint", "in (0, 2] (red/green blue/green)", v);
+    hall.wall_tint_r = a.wall_tint[0], hall.wall_tint_b = a.wall_tint[1];
+  }
+  if (a.brightness) {
+    check_option(*a.brightness > 0.0 && std::isfinite(*a.brightness), "--brightness", "> 0", *a.brightness);
+    sensor.brightness = *a.brightness;
+  }
+  if (a.vignetting) {
+    check_option(*a.vignetting >= 0.0 && *a.vignetting <= 1.0, "--vignetting", "in [0, 1]", *a.vignetting);
+    sensor.vignetting = *a.vignetting;
+  }
+  if (a.depth_noise_scale) {
+    check_option(*a.depth_noise_scale >= 0.0 && std::isfinite(*a.depth_noise_scale), "--depth-noise-scale", ">= 0",
+                 *a.depth_noise_scale);
+    const hallway::KinectModel plain;  // the scale is on the default model's sigma, not the variant's
+    sensor.noise_a_m = plain.noise_a_m * *a.depth_noise_scale;
+    sensor.noise_b = plain.noise_b * *a.depth_noise_scale;
+  }
   const hallway::HallwayTrial trial = hallway::make_trial(a.speed ? std::string() : a.trial, a.speed, hall, sensor, a.seed);
-  const hallway::HallwayRenderer renderer(trial.hall, trial.sensor, trial.seed);
   const std::size_t n = trial.frame_count();
+  if (a.print_spec) {  // what hallway.json will hold, without rendering (hallway_set.sh skips rendered trials with it)
+    hallway::validate(trial.hall, trial.sensor);
+    std::fputs((describe(trial, n, a.variant).dump(2) + "\n").c_str(), stdout);
+    return;
+  }
+  const hallway::HallwayRenderer renderer(trial.hall, trial.sensor, trial.seed);
 
   const fs::path out(a.out_dir);
   std::error_code ec;
@@ -229,7 +324,7 @@ void run_synth_hallway(const SynthHallwayArgs& a) {
   const PinholeIntrinsics k = renderer.intrinsics();
   nlohmann::json kj = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height}};
   write_text(out / "intrinsics.json", kj.dump(2) + "\n");
-  write_text(out / "hallway.json", describe(trial, n).dump(2) + "\n");
+  write_text(out / "hallway.json", describe(trial, n, a.variant).dump(2) + "\n");
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (!a.quiet)
@@ -260,14 +355,33 @@ void add_synth_command(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   cmd->add_option("--exposure", a->exposure_ms, "Exposure [ms]")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--no-depth-noise", a->no_depth_noise, "Exact depth (range limits still apply)");
-  cmd->add_option("--color-noise", a->color_noise, "Color sensor noise sigma [8-bit levels]")
-      ->capture_default_str()
+  cmd->add_option("--color-noise", a->color_noise, "Color sensor noise sigma [8-bit levels] (default 1.5; over --variant)")
       ->check(CLI::Range(0.0, 50.0));
   cmd->add_option("--featureless-start", a->featureless_start_m, "Start of the plain stretch [m] (default 0.55 length)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--featureless-length", a->featureless_length_m, "Length of the plain stretch [m]")
-      ->capture_default_str()
+  cmd->add_option("--featureless-length", a->featureless_length_m, "Length of the plain stretch [m] (default 7; over --variant)")
       ->check(CLI::NonNegativeNumber);
+  // Variation knobs: a named variant, each single option overriding it (all recorded in hallway.json).
+  cmd->add_option("--variant", a->variant,
+                  "Hallway variant: default (the paper-like hallway) | plain (low-contrast walls, no notice boards, "
+                  "doors every 12 m, 14 m bare stretch) | dim (darker, vignetting, more color noise) | sparse (few "
+                  "boards and doors) | noisy (2x depth noise, more color noise)")
+      ->capture_default_str();
+  cmd->add_option("--wall-contrast", a->wall_contrast, "Scale on the wall paint and scuff texture (default 1; 0: flat)");
+  cmd->add_option("--scuff-density", a->scuff_density, "Share of wall cells with a scuff mark, 0..1 (default 0.125)");
+  cmd->add_option("--poster-spacing", a->poster_spacing_m, "Notice boards every so many metres (default 6; 0: none)");
+  cmd->add_option("--door-spacing", a->door_spacing_m, "Doors every so many metres on each wall (default 6; 0: none)");
+  cmd->add_flag("--no-doors", a->no_doors, "No doors (nor room plates)");
+  cmd->add_flag("--no-lights", a->no_lights, "Ceiling lights off: unlit fixtures, even light");
+  cmd->add_option("--brightness", a->brightness, "Global color gain before the noise (default 1; < 1 dim)");
+  cmd->add_option("--vignetting", a->vignetting, "Corner fall-off of the color, 0..1 (default 0)");
+  cmd->add_option("--depth-noise-scale", a->depth_noise_scale, "Scale on the depth noise sigma (default 1)");
+  cmd->add_option("--wall-gray", a->wall_gray, "Wall paint lightness, 0..1 (default 0.74)");
+  cmd->add_option("--wall-tint", a->wall_tint, "Wall paint red/green and blue/green (default 1.04 0.90)")->expected(2);
+  cmd->add_flag("--seeded-layout", a->seeded_layout,
+                "The seed also places the doors and boards and draws the papers (the non-default variants' choice)");
+  cmd->add_flag("--fixed-layout", a->fixed_layout, "Doors and boards on the fixed grid (the default variant's)");
+  cmd->add_flag("--print-spec", a->print_spec, "Print the hallway.json the options give and render nothing");
   cmd->add_option("--threads", a->threads, "Render threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   cmd->callback([a] { run_synth_hallway(*a); });

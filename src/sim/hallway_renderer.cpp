@@ -57,6 +57,19 @@ float sample(const std::vector<float>& tile, double s, double t) {
   return top + at * (bot - top);
 }
 
+/// The low 16 bits of h in reverse order: below 8192 exactly when h's three lowest bits are 0
+/// (so a density threshold of 1/8 keeps the original "h & 7 == 0" cells).
+std::uint32_t reverse16(std::uint64_t h) {
+  std::uint32_t v = std::uint32_t(h & 0xFFFFu), r = 0;
+  for (int b = 0; b < 16; ++b, v >>= 1) r = (r << 1) | (v & 1u);
+  return r;
+}
+
+/// A hash of the seed, a tag, a pattern index and the wall (the seeded layout's draws).
+std::uint64_t layout_hash(std::uint64_t seed, std::uint64_t tag, long k, bool left) {
+  return mix64(seed ^ mix64(tag * 0x100000001B3ull + std::uint64_t(k) * 0x9E3779B97F4A7C15ull + (left ? 1u : 2u)));
+}
+
 /// Position within a repeating pattern: the period index and the offset in it.
 double local(double x, double offset, double period, long& k) {
   const double p = (x - offset) / period;
@@ -73,6 +86,7 @@ HallwayRenderer::HallwayRenderer(const HallwaySpec& hall, const KinectModel& sen
     throw InvalidArgument("hallway: length, width and height must be positive");
   if (sensor.width <= 0 || sensor.height <= 0 || sensor.subframes < 1)
     throw InvalidArgument("hallway: bad sensor size or sub-frame count");
+  validate(hall, sensor);
   rays_x_.resize(std::size_t(sensor.width));
   rays_y_.resize(std::size_t(sensor.height));
   for (int u = 0; u < sensor.width; ++u) rays_x_[std::size_t(u)] = (u - k_.cx) / k_.fx;
@@ -138,8 +152,21 @@ HallwayFrame HallwayRenderer::render(const GaitModel& gait, double t, std::uint6
   const std::uint64_t key = mix64(seed_ ^ mix64(noise_key + 0x77ull));
   f.color = Image<std::uint8_t>(W, H, 3);
   std::uint8_t* c = f.color.data();
+  // Brightness and vignetting: a gain per pixel, applied only when either is set (today's bytes otherwise).
+  std::vector<float> gain;
+  if (sensor_.vignetting > 0.0 || sensor_.brightness != 1.0) {
+    const double r2max = std::max(k_.cx * k_.cx, (W - k_.cx) * (W - k_.cx)) + std::max(k_.cy * k_.cy, (H - k_.cy) * (H - k_.cy));
+    gain.resize(n);
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) {
+        const double du = u - k_.cx, dv = v - k_.cy;
+        gain[std::size_t(v) * std::size_t(W) + std::size_t(u)] =
+            float(sensor_.brightness * (1.0 - sensor_.vignetting * (du * du + dv * dv) / r2max));
+      }
+  }
   for (std::size_t i = 0; i < n * 3; ++i) {
     float val = acc[i] * 255.0f;
+    if (!gain.empty()) val *= gain[i / 3];
     if (sensor_.color_noise > 0.0) val += float(sensor_.color_noise) * gauss_from_hash(mix64(key + i));
     c[i] = std::uint8_t(std::clamp(val + 0.5f, 0.0f, 255.0f));
   }
@@ -201,7 +228,8 @@ void HallwayRenderer::shade(int face, double x, double y, double z, float rgb[3]
   // Illumination: brighter under the lights, a little darker towards the floor.
   const double lp = x / hall_.light_spacing_m - 0.5;
   const double ld = std::abs(lp - std::floor(lp) - 0.5) * 2.0;  // 0 under a light, 1 midway
-  const float illum = float((0.82 + 0.18 * (1.0 - ld)) * (0.88 + 0.12 * z / hall_.height_m));
+  const double pool = hall_.ceiling_lights ? 0.82 + 0.18 * (1.0 - ld) : 0.91;  // lights off: even light
+  const float illum = float(pool * (0.88 + 0.12 * z / hall_.height_m));
   const bool plain = x >= fl0_ && x <= fl1_;
   float r = 0.7f, g = 0.7f, b = 0.7f;
   switch (face) {
@@ -233,66 +261,112 @@ void HallwayRenderer::shade(int face, double x, double y, double z, float rgb[3]
 
 void HallwayRenderer::wall(bool left, double x, double z, bool plain, float& r, float& g, float& b) const {
   const double side = left ? 0.0 : 37.0;  // decorrelates the two walls' noise
-  const float n = 0.02f * sample(fine_, x * 100.0 + side, z * 100.0) + 0.03f * sample(coarse_, x * 23.0 + side, z * 23.0);
-  float gray = 0.74f * (1.0f + n);
-  float tint_r = 1.04f, tint_b = 0.90f;
+  const float n = float(hall_.wall_contrast) *
+                  (0.02f * sample(fine_, x * 100.0 + side, z * 100.0) + 0.03f * sample(coarse_, x * 23.0 + side, z * 23.0));
+  float gray = float(hall_.wall_gray) * (1.0f + n);
+  float tint_r = float(hall_.wall_tint_r), tint_b = float(hall_.wall_tint_b);
   // Scuffs and marks: sparse small darker blotches everywhere (the plain stretch's only texture).
-  {
+  const std::uint32_t scuff_threshold = std::uint32_t(std::lround(std::clamp(hall_.scuff_density, 0.0, 1.0) * 65536.0));
+  const float scuff_gain = hall_.wall_contrast == 1.0 ? 0.80f : float(std::max(0.0, 1.0 - 0.2 * hall_.wall_contrast));
+  if (scuff_threshold > 0) {
     const double cell = 0.35;
     long ci = 0, cj = 0;
     const double lx = local(x + side, 0.0, cell, ci), lz = local(z, 0.0, cell, cj);
     const std::uint64_t h = mix64(seed_ ^ (std::uint64_t(ci) * 0x9E37ull + std::uint64_t(cj) * 0x85EBCA6Bull + (left ? 1u : 2u)));
-    if ((h & 7) == 0) {  // one cell in eight has a mark
+    if (reverse16(h) < scuff_threshold) {  // scuff_density of the cells have a mark (1/8: h & 7 == 0)
       const double mx = 0.05 + 0.25 * unit_from_hash(h >> 3), mz = 0.05 + 0.25 * unit_from_hash(mix64(h));
       const double rad = 0.012 + 0.02 * unit_from_hash(mix64(h + 1));
       const double ddx = lx - mx, ddz = (lz - mz) * 1.6;
-      if (ddx * ddx + ddz * ddz < rad * rad) gray *= 0.80f;
+      if (ddx * ddx + ddz * ddz < rad * rad) gray *= scuff_gain;
     }
   }
+  const bool seeded = hall_.seeded_layout;
   if (z < 0.12) {  // skirting board
     gray = 0.28f * (1.0f + n);
     tint_r = 1.1f, tint_b = 0.85f;
   } else if (!plain) {
-    long k = 0;
+    bool drawn = false;
     const double half = hall_.door_spacing_m / 2.0;
-    const double dx = local(x, left ? 1.0 : 1.0 + half, hall_.door_spacing_m, k);
-    constexpr double kDoorW = 0.9, kDoorH = 2.05, kFrame = 0.06;
-    if (dx < kDoorW + 2 * kFrame && z < kDoorH + kFrame) {
-      const bool in_frame = dx < kFrame || dx > kDoorW + kFrame || z > kDoorH;
-      if (in_frame) {
-        gray = 0.30f, tint_r = 1.15f, tint_b = 0.80f;
-      } else {
-        const double px = dx - kFrame;
-        gray = 0.52f * (1.0f + 0.06f * sample(coarse_, x * 8.0 + 90.0, z * 60.0));  // wood grain
-        tint_r = 1.25f, tint_b = 0.7f;
-        if (px > kDoorW - 0.16 && px < kDoorW - 0.05 && std::abs(z - 1.0) < 0.025) gray = 0.15f, tint_r = 1.f, tint_b = 1.f;
+    if (hall_.has_doors()) {
+      long k = 0;
+      double dx = local(x, left ? 1.0 : 1.0 + half, hall_.door_spacing_m, k);
+      constexpr double kDoorW = 0.9, kDoorH = 2.05, kFrame = 0.06;
+      if (seeded) {  // each door up to 0.8 m further along its slot (its plate stays in the slot)
+        const double jmax = std::clamp(hall_.door_spacing_m - 2.2, 0.0, 0.8);
+        dx -= jmax * unit_from_hash(layout_hash(seed_, 0xD0, k, left));
       }
-    } else if (dx > kDoorW + 2 * kFrame + 0.12 && dx < kDoorW + 2 * kFrame + 0.30 && std::abs(z - 1.55) < 0.09) {
-      // Room plate: white with two dark bars, three variants repeating along the wall.
-      const double px = dx - (kDoorW + 2 * kFrame + 0.12), pz = z - 1.46;
-      gray = 0.95f, tint_r = 1.f, tint_b = 1.f;
-      const int variant = int(((k % 3) + 3) % 3);
-      if (pz > 0.05 && pz < 0.08 && px > 0.03 && px < 0.15 - 0.03 * variant) gray = 0.2f;
-      if (pz > 0.11 && pz < 0.14 && px > 0.03 + 0.03 * variant && px < 0.15) gray = 0.2f;
-    } else {
-      // Notice board between the doors: cork with a few white papers (three layouts).
+      if (dx >= 0.0 && dx < kDoorW + 2 * kFrame && z < kDoorH + kFrame) {
+        drawn = true;
+        const bool in_frame = dx < kFrame || dx > kDoorW + kFrame || z > kDoorH;
+        if (in_frame) {
+          gray = 0.30f, tint_r = 1.15f, tint_b = 0.80f;
+        } else {
+          const double px = dx - kFrame;
+          gray = 0.52f * (1.0f + 0.06f * sample(coarse_, x * 8.0 + 90.0, z * 60.0));  // wood grain
+          tint_r = 1.25f, tint_b = 0.7f;
+          if (px > kDoorW - 0.16 && px < kDoorW - 0.05 && std::abs(z - 1.0) < 0.025) gray = 0.15f, tint_r = 1.f, tint_b = 1.f;
+        }
+      } else if (dx > kDoorW + 2 * kFrame + 0.12 && dx < kDoorW + 2 * kFrame + 0.30 && std::abs(z - 1.55) < 0.09) {
+        // Room plate: white with two dark bars, three variants repeating along the wall (seeded: drawn).
+        drawn = true;
+        const double px = dx - (kDoorW + 2 * kFrame + 0.12), pz = z - 1.46;
+        gray = 0.95f, tint_r = 1.f, tint_b = 1.f;
+        const std::uint64_t hp = seeded ? layout_hash(seed_, 0x91, k, left) : 0;
+        const int variant = seeded ? int(hp % 3) : int(((k % 3) + 3) % 3);
+        const double cut = seeded ? 0.09 * unit_from_hash(mix64(hp)) : 0.03 * variant;
+        if (pz > 0.05 && pz < 0.08 && px > 0.03 && px < 0.15 - (seeded ? cut : 0.03 * variant)) gray = 0.2f;
+        if (pz > 0.11 && pz < 0.14 && px > 0.03 + (seeded ? 0.09 - cut : 0.03 * variant) && px < 0.15) gray = 0.2f;
+      }
+    }
+    if (!drawn && hall_.has_posters()) {
+      // Notice board between the doors: cork with a few white papers (three layouts; seeded:
+      // each board shifted along the wall and up or down, with its own papers).
       long kp = 0;
-      const double bx = local(x, (left ? 1.0 : 1.0 + half) + 2.6, hall_.poster_spacing_m, kp);
-      if (bx < 0.9 && z > 1.1 && z < 1.9) {
-        const bool edge = bx < 0.03 || bx > 0.87 || z < 1.13 || z > 1.87;
+      const double base = (left ? 1.0 : 1.0 + half) + 2.6;
+      double bx = local(x, base, hall_.poster_spacing_m, kp), zj = 0.0;
+      std::uint64_t hb = 0;
+      if (seeded) {
+        const double jmax = std::clamp(hall_.poster_spacing_m - 0.9, 0.0, 1.2);
+        long kk = 0;
+        bx = local(x + jmax / 2.0, base, hall_.poster_spacing_m, kk) - jmax / 2.0;  // the slot whose board reaches x
+        kp = kk;
+        hb = layout_hash(seed_, 0xB0, kp, left);
+        bx -= jmax / 2.0 - jmax * unit_from_hash(hb);  // the board shifted by -jmax/2 .. +jmax/2
+        zj = -0.1 + 0.25 * unit_from_hash(mix64(hb ^ 0x2u));
+      }
+      const double bz = z - zj;
+      if (bx >= 0.0 && bx < 0.9 && bz > 1.1 && bz < 1.9) {
+        const bool edge = bx < 0.03 || bx > 0.87 || bz < 1.13 || bz > 1.87;
         gray = edge ? 0.35f : 0.50f * (1.0f + 0.08f * sample(fine_, x * 150.0, z * 150.0));
         tint_r = 1.3f, tint_b = 0.65f;
         const int layout = int(((kp % 3) + 3) % 3);
-        const double papers[3][2][4] = {{{0.10, 1.25, 0.30, 1.55}, {0.45, 1.40, 0.75, 1.80}},
-                                        {{0.12, 1.50, 0.40, 1.80}, {0.50, 1.20, 0.78, 1.52}},
-                                        {{0.08, 1.20, 0.38, 1.50}, {0.30, 1.58, 0.62, 1.82}}};
-        for (const auto& p : papers[layout])
-          if (!edge && bx > p[0] && bx < p[2] && z > p[1] && z < p[3]) {
+        double papers[3][4] = {};
+        int count = 2;
+        static const double kLayouts[3][2][4] = {{{0.10, 1.25, 0.30, 1.55}, {0.45, 1.40, 0.75, 1.80}},
+                                                 {{0.12, 1.50, 0.40, 1.80}, {0.50, 1.20, 0.78, 1.52}},
+                                                 {{0.08, 1.20, 0.38, 1.50}, {0.30, 1.58, 0.62, 1.82}}};
+        if (!seeded) {
+          for (int p = 0; p < 2; ++p)
+            for (int c = 0; c < 4; ++c) papers[p][c] = kLayouts[layout][p][c];
+        } else {  // 1-3 papers, sizes and places drawn (they may overlap, like real notices)
+          count = 1 + int(mix64(hb ^ 0x3u) % 3);
+          for (int p = 0; p < count; ++p) {
+            const std::uint64_t hq = mix64(hb ^ (0x10u + std::uint64_t(p)));
+            const double w = 0.18 + 0.17 * unit_from_hash(hq), h = 0.22 + 0.2 * unit_from_hash(mix64(hq));
+            const double px0 = 0.06 + (0.78 - w) * unit_from_hash(mix64(hq + 1));
+            const double pz0 = 1.16 + (0.68 - h) * unit_from_hash(mix64(hq + 2));
+            papers[p][0] = px0, papers[p][1] = pz0, papers[p][2] = px0 + w, papers[p][3] = pz0 + h;
+          }
+        }
+        for (int i = 0; i < count; ++i) {
+          const double* p = papers[i];
+          if (!edge && bx > p[0] && bx < p[2] && bz > p[1] && bz < p[3]) {
             gray = 0.92f, tint_r = 1.0f, tint_b = 0.98f;
             // A few lines of "text".
-            const double row = (z - p[1]) / 0.04;
-            if (row - std::floor(row) < 0.35 && bx > p[0] + 0.03 && bx < p[2] - 0.03 && z < p[3] - 0.04) gray = 0.45f;
+            const double row = (bz - p[1]) / 0.04;
+            if (row - std::floor(row) < 0.35 && bx > p[0] + 0.03 && bx < p[2] - 0.03 && bz < p[3] - 0.04) gray = 0.45f;
           }
+        }
       }
     }
   }
@@ -305,8 +379,8 @@ void HallwayRenderer::ceiling(double x, double y, bool plain, float& r, float& g
   long k = 0;
   const double lx = local(x, 0.0, hall_.light_spacing_m, k);  // a light centred on each multiple
   const double ldx = std::min(lx, hall_.light_spacing_m - lx);
-  if (!plain && ldx < 0.3 && std::abs(y) < 0.6) {
-    gray = (ldx > 0.27 || std::abs(y) > 0.57) ? 0.6f : 1.0f;
+  if (!plain && ldx < 0.3 && std::abs(y) < 0.6) {  // a fixture: lit, or an unlit panel
+    gray = (ldx > 0.27 || std::abs(y) > 0.57) ? 0.6f : hall_.ceiling_lights ? 1.0f : 0.74f;
   } else {
     long ti = 0, tj = 0;
     const double tx = local(x, 0.0, hall_.tile_m, ti), ty = local(y, 0.0, hall_.tile_m, tj);

@@ -38,6 +38,45 @@ inline std::optional<double> trial_speed(const std::string& name) {
   return std::nullopt;
 }
 
+/// The named hallway variants (`ifs synth hallway --variant`), so that the odometry's defaults
+/// are not tuned on one world only. Each sets fields of the spec and the sensor on top of
+/// whatever they hold (start from the defaults); options given after override them.
+///   default  today's hallway (nothing changes)
+///   plain    very low wall contrast (0.2), few scuffs (0.03), no notice boards, doors every 12 m,
+///            a 14 m bare stretch, cooler off-white paint, seeded layout
+///   dim      brightness 0.6, vignetting 0.35, color noise 3 levels, seeded layout
+///   sparse   notice boards every 18 m, doors every 15 m, scuffs 0.06, seeded layout
+///   noisy    depth noise x2 (a, b), color noise 4 levels, seeded layout
+inline const char* variant_names() { return "default|plain|dim|sparse|noisy"; }
+
+/// Applies variant `name` (see above); throws InvalidArgument naming it for an unknown one.
+inline void apply_variant(const std::string& name, HallwaySpec& hall, KinectModel& sensor) {
+  if (name == "default") return;
+  if (name == "plain") {
+    hall.wall_contrast = 0.2;
+    hall.scuff_density = 0.03;
+    hall.poster_spacing_m = 0.0;
+    hall.door_spacing_m = 12.0;
+    hall.featureless_length_m = 14.0;
+    hall.wall_gray = 0.78, hall.wall_tint_r = 1.0, hall.wall_tint_b = 0.97;
+  } else if (name == "dim") {
+    sensor.brightness = 0.6;
+    sensor.vignetting = 0.35;
+    sensor.color_noise = 3.0;
+  } else if (name == "sparse") {
+    hall.poster_spacing_m = 18.0;
+    hall.door_spacing_m = 15.0;
+    hall.scuff_density = 0.06;
+  } else if (name == "noisy") {
+    sensor.noise_a_m *= 2.0;
+    sensor.noise_b *= 2.0;
+    sensor.color_noise = 4.0;
+  } else {
+    throw InvalidArgument("hallway: unknown variant '" + name + "' (" + variant_names() + ")");
+  }
+  hall.seeded_layout = true;
+}
+
 /// A whole trial: the hallway, the sensor, the gait and the frame times. Frame i is at
 /// t_i = i / fps (mid-exposure); frame_count = lround(length / speed * fps).
 struct HallwayTrial {

@@ -9,8 +9,11 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include <ifs/core/camera.hpp>
+#include <ifs/core/error.hpp>
 
 namespace ifs::hallway {
 
@@ -29,10 +32,31 @@ struct HallwaySpec {
   /// and no ceiling lights (the tile grid goes on). Negative start: 0.55 * length; length clipped to the hallway.
   double featureless_start_m = -1.0;
   double featureless_length_m = 7.0;
-  double door_spacing_m = 6.0;   ///< doors on each wall (the right wall's offset by half)
-  double poster_spacing_m = 6.0; ///< notice boards between the doors
+  double door_spacing_m = 6.0;   ///< doors on each wall (the right wall's offset by half); 0: none
+  double poster_spacing_m = 6.0; ///< notice boards between the doors; 0: none
   double light_spacing_m = 3.0;  ///< ceiling lights
   double tile_m = 0.6;           ///< ceiling tile grid
+
+  // ---- variation knobs (the defaults are the paper-like hallway the odometry was tuned on) ----
+  /// Scale on the wall paint's noise amplitude and on the scuffs' darkening (1: today's walls,
+  /// 0: flat paint; >= 0). The plain stretch's only texture scales with it.
+  double wall_contrast = 1.0;
+  /// Share of the 0.35 m wall cells that hold a scuff mark (0 .. 1; 0.125: one in eight).
+  double scuff_density = 0.125;
+  bool doors = true;           ///< doors (with their room plates); false: none, like door_spacing 0
+  bool ceiling_lights = true;  ///< false: the fixtures are unlit panels and the light is even (no pools)
+  /// Wall paint: its lightness (green channel, 0 .. 1) and its red / blue relative to green.
+  double wall_gray = 0.74;
+  double wall_tint_r = 1.04;
+  double wall_tint_b = 0.90;
+  /// false (default): the doors, plates and notice boards sit on their fixed grid with three
+  /// repeating layouts, whatever the seed. true: the seed also jitters each door and board along
+  /// the wall and draws each board's papers and each plate's bars (the paint, scuffs and noise
+  /// follow the seed either way).
+  bool seeded_layout = false;
+
+  bool has_doors() const { return doors && door_spacing_m > 0.0; }
+  bool has_posters() const { return poster_spacing_m > 0.0; }
 
   double featureless_begin() const {
     const double s = featureless_start_m >= 0.0 ? featureless_start_m : 0.55 * length_m;
@@ -62,10 +86,41 @@ struct KinectModel {
   double exposure_s = 0.030;    ///< color exposure; blur integrates over it
   int subframes = 8;            ///< renders averaged over the exposure (1: no blur)
   double color_noise = 1.5;     ///< sensor noise, 8-bit levels (sigma); 0: off
+  /// Global gain on the exposure-averaged color before the noise (1: as lit; < 1 a dim
+  /// hallway or a short exposure, > 1 saturates the pale walls). > 0.
+  double brightness = 1.0;
+  /// Vignetting: the color falls off as 1 - vignetting (r / r_corner)^2 from the principal
+  /// point (0: none; 0 .. 1).
+  double vignetting = 0.0;
 
   PinholeIntrinsics intrinsics() const {
     return PinholeIntrinsics::from_fov(width, height, deg2rad(hfov_deg), deg2rad(vfov_deg));
   }
 };
+
+/// Checks the variation knobs (and the other fields a CLI may set): throws InvalidArgument
+/// naming the field ("hallway: wall_contrast must be >= 0 (got -1)"). HallwayRenderer calls it.
+inline void validate(const HallwaySpec& h, const KinectModel& s) {
+  auto bad = [](const char* field, const char* rule, double v) {
+    throw InvalidArgument(std::string("hallway: ") + field + " must be " + rule + " (got " + std::to_string(v) + ")");
+  };
+  auto nonneg = [&](const char* f, double v) { if (!(v >= 0.0) || !std::isfinite(v)) bad(f, ">= 0", v); };
+  auto unit = [&](const char* f, double v) { if (!(v >= 0.0 && v <= 1.0)) bad(f, "in [0, 1]", v); };
+  nonneg("wall_contrast", h.wall_contrast);
+  unit("scuff_density", h.scuff_density);
+  nonneg("door_spacing_m", h.door_spacing_m);
+  nonneg("poster_spacing_m", h.poster_spacing_m);
+  if (!(h.light_spacing_m > 0.0)) bad("light_spacing_m", "> 0", h.light_spacing_m);
+  if (!(h.tile_m > 0.0)) bad("tile_m", "> 0", h.tile_m);
+  nonneg("featureless_length_m", h.featureless_length_m);
+  unit("wall_gray", h.wall_gray);
+  if (!(h.wall_tint_r > 0.0 && h.wall_tint_r <= 2.0)) bad("wall_tint_r", "in (0, 2]", h.wall_tint_r);
+  if (!(h.wall_tint_b > 0.0 && h.wall_tint_b <= 2.0)) bad("wall_tint_b", "in (0, 2]", h.wall_tint_b);
+  if (!(s.brightness > 0.0) || !std::isfinite(s.brightness)) bad("brightness", "> 0", s.brightness);
+  unit("vignetting", s.vignetting);
+  nonneg("color_noise", s.color_noise);
+  nonneg("noise_a_m", s.noise_a_m);
+  nonneg("noise_b", s.noise_b);
+}
 
 }  // namespace ifs::hallway
