@@ -31,6 +31,15 @@ if(TARGET ifs_flann)
   ifs_target_warnings(ifs_bench_pipeline)
 endif()
 
+# ORB's two detectors (grid, opencv) on 7-Scenes frames, sharp, gait-blurred and low in contrast
+# (a plain program: prints a markdown table).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(ifs_bench_orb ${CMAKE_CURRENT_SOURCE_DIR}/bench_orb.cpp)
+target_link_libraries(ifs_bench_orb PRIVATE ifs::opencv ifs::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_include_directories(ifs_bench_orb PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(ifs_bench_orb PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
+ifs_target_warnings(ifs_bench_orb)
+
 # The registration estimators against OpenCV's rgbd odometry (contrib) and, where PCL 1.13 is
 # installed (libpcl-dev), PCL's ICP / GICP, on 7-Scenes pairs (a plain program, like the above).
 # PCL's config finds VTK, whose MPI target needs the C language: enabled here, for this only.
