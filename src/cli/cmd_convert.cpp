@@ -45,7 +45,8 @@ void run_convert(const ConvertArgs& a) {
   wo.compress_depth = !a.raw_depth;
   const std::size_t n = write_oni(*src, a.output, wo, [&](std::size_t i, std::optional<std::size_t>) { progress.update(i); });
   progress.finish();
-  std::printf("wrote %zu frames to %s\n", n, a.output.c_str());
+  std::printf("wrote %zu frames to %s (intrinsics and color registration in %s.json)\n", n, a.output.c_str(),
+              a.output.c_str());
 #else
   no_openni2("ifs convert");
 #endif

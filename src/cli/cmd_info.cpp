@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <ifs/opencv/folder_sources.hpp>
 #include <ifs/pipeline/frame_source.hpp>
 
 #include "commands.hpp"
@@ -33,6 +34,8 @@ void run_info(const InfoArgs& a) {
   std::size_t frames = 0, valid_px = 0, total_px = 0;
   int width = 0, height = 0, depth_w = 0, depth_h = 0;
   double first_t = 0.0, last_t = 0.0, sum_m = 0.0;
+  PinholeIntrinsics depth_k, color_k;
+  bool registered = true;
   float min_m = std::numeric_limits<float>::max(), max_m = 0.0f;
   while (auto f = src->next()) {
     if (frames == 0) {
@@ -41,6 +44,9 @@ void run_info(const InfoArgs& a) {
       depth_w = f->depth.width();
       depth_h = f->depth.height();
       first_t = f->timestamp_s;
+      depth_k = f->intrinsics;
+      registered = f->color_registered();
+      color_k = registered ? f->intrinsics : f->color_intrinsics;
     }
     last_t = f->timestamp_s;
     for (int v = 0; v < f->depth.height(); ++v)
@@ -75,6 +81,22 @@ void run_info(const InfoArgs& a) {
   j["depth_min_m"] = valid_px ? min_m : 0.0f;
   j["depth_max_m"] = valid_px ? max_m : 0.0f;
   j["depth_mean_m"] = valid_px ? sum_m / double(valid_px) : 0.0;
+  // The intrinsics the frames carry (what ifs run uses) and how the color registration was decided.
+  const auto k_json = [](const PinholeIntrinsics& k) {
+    return nlohmann::json{{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height}};
+  };
+  const ColorRegistration* reg = find_color_registration(*src);
+  const std::string how = reg ? reg->how : std::string("assumed (the source records nothing)");
+  if (frames) {
+    j["depth_intrinsics"] = k_json(depth_k);
+    j["color_intrinsics"] = k_json(color_k);
+  }
+  j["color_registered"] = registered;
+  j["color_registration"] = how;
+  if (reg && reg->agreement_registered == reg->agreement_registered) {
+    j["edge_agreement_registered"] = reg->agreement_registered;
+    j["edge_agreement_unregistered"] = reg->agreement_unregistered;
+  }
 
   if (a.json) {
     std::cout << j.dump(2) << '\n';
@@ -91,6 +113,12 @@ void run_info(const InfoArgs& a) {
                 sum_m / double(valid_px), 100.0 * double(valid_px) / double(total_px));
   else
     std::printf("depth:        no valid depth\n");
+  if (frames) {
+    std::printf("depth K:      fx %.2f fy %.2f cx %.2f cy %.2f\n", depth_k.fx, depth_k.fy, depth_k.cx, depth_k.cy);
+    std::printf("color K:      fx %.2f fy %.2f cx %.2f cy %.2f%s\n", color_k.fx, color_k.fy, color_k.cx, color_k.cy,
+                registered ? " (the depth camera's: registered)" : "");
+  }
+  std::printf("color:        %s to depth, %s\n", registered ? "registered" : "not registered", how.c_str());
   if (gt && !gt->empty())
     std::printf("ground truth: yes (%zu poses, path %.2f m)\n", gt->size(), gt->path_length_m());
   else

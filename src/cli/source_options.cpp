@@ -32,8 +32,8 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
                  "holding fx fy cx cy")
       ->group("Input");
   cmd.add_option("--color-intrinsics", o.color_intrinsics,
-                 "Color camera 'fx,fy,cx,cy' when color is not registered to depth (7-Scenes default: "
-                 "525,525,320,240), or 'registered'")
+                 "Color camera 'fx,fy,cx,cy' when color is not registered to depth, or 'registered' "
+                 "(default: measured on 5 frames of a folder, see ifs info; an .oni: its .oni.json sidecar)")
       ->group("Input");
   cmd.add_option("--depth-scale", o.depth_scale, "Raw depth units per metre (TUM: 5000, mm: 1000)")
       ->check(CLI::PositiveNumber)

@@ -78,6 +78,10 @@ std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceCo
 #ifdef IFS_HAVE_OPENNI2
     OniOptions oo;
     oo.intrinsics = parse_intrinsics(o.intrinsics);
+    if (o.color_intrinsics == "registered")
+      oo.color_intrinsics = PinholeIntrinsics{};
+    else if (!o.color_intrinsics.empty())
+      oo.color_intrinsics = parse_intrinsics(o.color_intrinsics);
     src = open_oni(input, oo);
 #else
     throw InputError(input, "this ifs was built without OpenNI2, so it cannot read .oni files");

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/pose.hpp>
@@ -303,8 +305,93 @@ struct FrameFiles {
   std::string depth;
 };
 
+// ---- color registration --------------------------------------------------------------
+
+/// Strong color edges of a gray image, widened by 2 px: 1 where a pixel lies within 2 px
+/// (a 5x5 box) of one of the strongest 10% of the Sobel gradient magnitudes |gx| + |gy|.
+std::vector<std::uint8_t> near_strong_edges(const cv::Mat& gray) {
+  const int w = gray.cols, h = gray.rows;
+  std::vector<int> mag(std::size_t(w) * h, 0);
+  std::vector<std::size_t> hist(2041, 0);
+  for (int y = 1; y + 1 < h; ++y) {
+    const std::uint8_t* a = gray.ptr<std::uint8_t>(y - 1);
+    const std::uint8_t* b = gray.ptr<std::uint8_t>(y);
+    const std::uint8_t* c = gray.ptr<std::uint8_t>(y + 1);
+    for (int x = 1; x + 1 < w; ++x) {
+      const int gx = (a[x + 1] + 2 * b[x + 1] + c[x + 1]) - (a[x - 1] + 2 * b[x - 1] + c[x - 1]);
+      const int gy = (c[x - 1] + 2 * c[x] + c[x + 1]) - (a[x - 1] + 2 * a[x] + a[x + 1]);
+      const int m = std::abs(gx) + std::abs(gy);
+      mag[std::size_t(y) * w + x] = m;
+      ++hist[std::size_t(m)];
+    }
+  }
+  const std::size_t total = std::size_t(std::max(0, w - 2)) * std::size_t(std::max(0, h - 2));
+  std::size_t above = 0;
+  int threshold = 2040;
+  while (threshold > 0 && (above + hist[std::size_t(threshold)]) * 10 <= total) above += hist[std::size_t(threshold--)];
+  threshold = std::max(threshold + 1, 40);  // a flat image has no strong edges
+  std::vector<std::uint8_t> row(std::size_t(w) * h, 0), out(std::size_t(w) * h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (mag[std::size_t(y) * w + x] >= threshold)
+        for (int dx = -2; dx <= 2; ++dx)
+          if (x + dx >= 0 && x + dx < w) row[std::size_t(y) * w + x + dx] = 1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (row[std::size_t(y) * w + x])
+        for (int dy = -2; dy <= 2; ++dy)
+          if (y + dy >= 0 && y + dy < h) out[std::size_t(y + dy) * w + x] = 1;
+  return out;
+}
+
+struct EdgeAgreement {
+  std::size_t edges = 0, registered = 0, unregistered = 0;
+};
+
+/// Counts, over the depth discontinuities of one frame, those that land on a strong color
+/// edge under each hypothesis (only discontinuities inside the color image under both).
+void count_edge_agreement(const cv::Mat& depth, double mpu, const PinholeIntrinsics& dk, const cv::Mat& gray,
+                          const PinholeIntrinsics& ck, EdgeAgreement& out) {
+  const int w = depth.cols, h = depth.rows;
+  const std::vector<std::uint8_t> near = near_strong_edges(gray);
+  std::vector<std::uint8_t> edge(std::size_t(w) * h, 0);
+  auto metres = [&](int x, int y) {
+    const std::uint16_t r = depth.at<std::uint16_t>(y, x);
+    return r == 0 || r == 0xFFFF ? 0.0 : double(r) * mpu;
+  };
+  for (int y = 2; y + 3 < h; ++y)
+    for (int x = 2; x + 3 < w; ++x) {
+      const double d0 = metres(x, y);
+      if (d0 <= 0.0) continue;
+      for (const auto& [nx, ny] : {std::pair<int, int>{x + 1, y}, std::pair<int, int>{x, y + 1}}) {
+        const double d1 = metres(nx, ny);
+        if (d1 <= 0.0 || std::abs(d1 - d0) <= std::max(0.03, 0.04 * std::min(d0, d1))) continue;
+        if (d0 < d1)
+          edge[std::size_t(y) * w + x] = 1;
+        else
+          edge[std::size_t(ny) * w + nx] = 1;
+      }
+    }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!edge[std::size_t(y) * w + x]) continue;
+      const long ux = std::lround(ck.cx + ck.fx * (x - dk.cx) / dk.fx);
+      const long uy = std::lround(ck.cy + ck.fy * (y - dk.cy) / dk.fy);
+      if (ux < 0 || uy < 0 || ux >= gray.cols || uy >= gray.rows || x >= gray.cols || y >= gray.rows) continue;
+      ++out.edges;
+      out.registered += near[std::size_t(y) * gray.cols + x];
+      out.unregistered += near[std::size_t(uy) * gray.cols + std::size_t(ux)];
+    }
+}
+
+std::string two_decimals(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
 /// Frames from a list of (color, depth) files, decoded on demand.
-class ImageFolderSource final : public FrameSource {
+class ImageFolderSource final : public FrameSource, public ColorRegistrationInfo {
  public:
   ImageFolderSource(std::string kind, std::vector<FrameFiles> files, const PinholeIntrinsics& k,
                     double metres_per_unit, double fps, std::optional<Trajectory> gt)
@@ -345,7 +432,14 @@ class ImageFolderSource final : public FrameSource {
     return frame;
   }
 
-  void set_color_intrinsics(const PinholeIntrinsics& k) { color_k_ = k; }
+  void set_color_registration(ColorRegistration r) {
+    reg_ = std::move(r);
+    color_k_ = reg_.registered ? PinholeIntrinsics{} : reg_.color_intrinsics;
+  }
+  const ColorRegistration& color_registration() const override { return reg_; }
+  const std::vector<FrameFiles>& files() const noexcept { return files_; }
+  const PinholeIntrinsics& intrinsics() const noexcept { return k_; }
+  double metres_per_unit() const noexcept { return mpu_; }
 
   std::optional<std::size_t> size() const override { return files_.size(); }
   const Trajectory* ground_truth() const override { return gt_ ? &*gt_ : nullptr; }
@@ -357,6 +451,7 @@ class ImageFolderSource final : public FrameSource {
   std::vector<FrameFiles> files_;
   PinholeIntrinsics k_;
   PinholeIntrinsics color_k_;  // invalid: color registered to depth
+  ColorRegistration reg_;
   double mpu_;
   double fps_;
   std::optional<Trajectory> gt_;
@@ -402,9 +497,85 @@ std::map<std::size_t, std::string> numbered_images(const fs::path& dir,
   return out;
 }
 
+/// The color registration of a folder source: the option when set, else measured.
+void decide_color_registration(ImageFolderSource& src, const FolderOptions& o) {
+  ColorRegistration r;
+  if (o.color_intrinsics) {
+    r.color_intrinsics = *o.color_intrinsics;
+    r.registered = r.color_intrinsics.fx == 0.0 || r.color_intrinsics.fy == 0.0;
+    if (r.registered) r.color_intrinsics = PinholeIntrinsics{};
+    r.how = "option (--color-intrinsics)";
+  } else {
+    const std::vector<FrameFiles>& files = src.files();
+    std::vector<std::pair<std::string, std::string>> sample;
+    const std::size_t n = files.size(), want = std::min<std::size_t>(5, n);
+    for (std::size_t i = 0; i < want; ++i) {
+      const FrameFiles& f = files[want == 1 ? 0 : i * (n - 1) / (want - 1)];
+      sample.emplace_back(f.color, f.depth);
+    }
+    r = detect_color_registration(sample, src.intrinsics(), src.metres_per_unit());
+  }
+  src.set_color_registration(std::move(r));
+}
+
 }  // namespace
 
 // ---- public API ------------------------------------------------------------------------
+
+PinholeIntrinsics kinect_v1_color_intrinsics(int width, int height) {
+  const double sx = width / 640.0, sy = height / 480.0;
+  return make_k(525.0 * sx, 525.0 * sy, 320.0 * sx, 240.0 * sy, width, height);
+}
+
+ColorRegistration detect_color_registration(const std::vector<std::pair<std::string, std::string>>& files,
+                                            const PinholeIntrinsics& depth_k, double metres_per_unit) {
+  EdgeAgreement a;
+  int cw = 0, ch = 0;
+  std::size_t frames = 0;
+  for (const auto& [color_path, depth_path] : files) {
+    cv::Mat gray, depth;
+    try {
+      const std::string bytes = read_text(color_path);
+      gray = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())), cv::IMREAD_GRAYSCALE);
+      depth = read_depth_mat(depth_path);
+    } catch (const std::exception&) {
+      continue;  // next() reports it
+    }
+    if (gray.empty() || depth.empty() || gray.depth() != CV_8U) continue;
+    PinholeIntrinsics dk = depth_k;
+    if (dk.width == 0 || dk.height == 0) {
+      dk.width = depth.cols;
+      dk.height = depth.rows;
+    }
+    if (dk.width != depth.cols || dk.height != depth.rows || !(dk.fx != 0.0 && dk.fy != 0.0)) continue;
+    cw = gray.cols;
+    ch = gray.rows;
+    count_edge_agreement(depth, metres_per_unit, dk, gray, kinect_v1_color_intrinsics(cw, ch), a);
+    ++frames;
+  }
+  ColorRegistration r;
+  if (frames == 0 || a.edges < 500) {
+    r.how = "assumed (" + std::string(frames == 0 ? "no frame could be read" : "too few depth edges") +
+            " to measure; registered is the default)";
+    return r;
+  }
+  r.agreement_registered = double(a.registered) / double(a.edges);
+  r.agreement_unregistered = double(a.unregistered) / double(a.edges);
+  const std::string figures = "edge agreement " + two_decimals(r.agreement_unregistered) +
+                              " unregistered (Kinect v1 color camera) vs " + two_decimals(r.agreement_registered) +
+                              " registered, " + std::to_string(frames) + " frames";
+  if (r.agreement_unregistered >= r.agreement_registered + kColorRegistrationMinGain &&
+      r.agreement_unregistered >= kColorRegistrationMinRatio * r.agreement_registered) {
+    r.registered = false;
+    r.color_intrinsics = kinect_v1_color_intrinsics(cw, ch);
+    r.how = "measured (" + figures + ")";
+  } else if (r.agreement_registered >= r.agreement_unregistered + kColorRegistrationMinGain) {
+    r.how = "measured (" + figures + ")";
+  } else {
+    r.how = "measured, not clearly either (" + figures + "): registered, the default";
+  }
+  return r;
+}
 
 std::optional<PinholeIntrinsics> tum_intrinsics(const std::string& name) {
   const std::string n = lower(name);
@@ -486,9 +657,9 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
     k = k_file.empty() ? make_k(585.0, 585.0, 320.0, 240.0) : read_k_matrix_file(k_file);
   }
   auto src = std::make_unique<ImageFolderSource>("7scenes", std::move(files), k, 1.0 / scale, fps, std::move(gt));
-  // 7-Scenes frames are the raw, unregistered Kinect streams: the color camera has a wider
-  // field of view than the depth camera.
-  src->set_color_intrinsics(o.color_intrinsics ? *o.color_intrinsics : make_k(525.0, 525.0, 320.0, 240.0));
+  // 7-Scenes frames are the raw, unregistered Kinect streams (the color camera has a wider
+  // field of view than the depth camera); other data in this layout are registered: measured.
+  decide_color_registration(*src, o);
   return src;
 }
 
@@ -546,7 +717,9 @@ std::unique_ptr<FrameSource> open_tum(const std::string& folder, const FolderOpt
       if (base.find(n) != std::string::npos) guess = tum_intrinsics(n);
     k = guess ? *guess : generic_kinect_intrinsics();
   }
-  return std::make_unique<ImageFolderSource>("tum", std::move(files), k, 1.0 / scale, fps, std::move(gt));
+  auto src = std::make_unique<ImageFolderSource>("tum", std::move(files), k, 1.0 / scale, fps, std::move(gt));
+  decide_color_registration(*src, o);
+  return src;
 }
 
 std::unique_ptr<FrameSource> open_pose_list(const std::string& folder, const FolderOptions& o) {
@@ -600,8 +773,10 @@ std::unique_ptr<FrameSource> open_pose_list(const std::string& folder, const Fol
   } else {
     k = generic_kinect_intrinsics();
   }
-  return std::make_unique<ImageFolderSource>("pose-list", std::move(files), k, 1.0 / scale, fps,
-                                             std::move(gt));
+  auto src = std::make_unique<ImageFolderSource>("pose-list", std::move(files), k, 1.0 / scale, fps,
+                                                 std::move(gt));
+  decide_color_registration(*src, o);
+  return src;
 }
 
 std::unique_ptr<FrameSource> open_folder(const std::string& folder, const FolderOptions& o) {

@@ -5,7 +5,8 @@ add_library(ifs_openni2 ${IFS_OPENNI2_SOURCES})
 add_library(ifs::openni2 ALIAS ifs_openni2)
 set_target_properties(ifs_openni2 PROPERTIES EXPORT_NAME openni2 OUTPUT_NAME ifs_openni2
                       POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(ifs_openni2 PUBLIC ifs_core PRIVATE PkgConfig::OPENNI2)
+target_link_libraries(ifs_openni2 PUBLIC ifs_core PRIVATE PkgConfig::OPENNI2
+                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)  # the .oni.json sidecar
 if(IFS_WITH_OPENCV)
   # JPEG decoding/encoding of ONI color streams.
   target_link_libraries(ifs_openni2 PRIVATE ${OpenCV_LIBS})

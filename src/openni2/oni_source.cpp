@@ -30,6 +30,7 @@
 #include <ifs/openni2/oni.hpp>
 
 #include "oni_format.hpp"
+#include "oni_sidecar.hpp"
 
 namespace ifs {
 
@@ -160,7 +161,7 @@ bool supported_color_format(openni::PixelFormat f) {
   }
 }
 
-class OniSource final : public FrameSource {
+class OniSource final : public FrameSource, public ColorRegistrationInfo {
  public:
   OniSource(std::string path, const OniOptions& options);
   ~OniSource() override;
@@ -171,6 +172,7 @@ class OniSource final : public FrameSource {
   std::optional<std::size_t> size() const override { return depth_count_; }
   std::string kind() const override { return "oni"; }
   double fps() const override { return fps_; }
+  const ColorRegistration& color_registration() const override { return reg_; }
 
  private:
   [[noreturn]] void fail(const std::string& message) const { throw InputError(path_, message); }
@@ -193,6 +195,7 @@ class OniSource final : public FrameSource {
   std::deque<DepthImage> depth_queue_;
   std::deque<ColorImage> color_queue_;
   PinholeIntrinsics intrinsics_;
+  ColorRegistration reg_;
   double fps_ = 0.0;
   int timeout_ms_ = 3000;
 };
@@ -212,6 +215,7 @@ OniSource::OniSource(std::string path, const OniOptions& options)
 void OniSource::open(const OniOptions& options) {
   const OniScan scan = oni_detail::scan_oni(path_);
   check_scan(path_, scan);
+  const std::optional<oni_detail::OniSidecar> sidecar = oni_detail::read_sidecar(path_);
   oni_detail::ensure_openni();
 
   const auto [uri, slot] = PlaybackPaths::acquire(path_);
@@ -252,6 +256,26 @@ void OniSource::open(const OniOptions& options) {
   fps_ = dm.getFps() > 0 ? double(dm.getFps()) : 0.0;
 
   const int w = dm.getResolutionX(), h = dm.getResolutionY();
+  const std::string side = oni_detail::sidecar_path(path_);
+  if (sidecar && (sidecar->depth_intrinsics.width != w || sidecar->depth_intrinsics.height != h))
+    throw InputError(side, "malformed ifs sidecar: its depth intrinsics are for " +
+                               std::to_string(sidecar->depth_intrinsics.width) + "x" +
+                               std::to_string(sidecar->depth_intrinsics.height) + " but " + path_ +
+                               " holds " + std::to_string(w) + "x" + std::to_string(h) + " depth");
+  if (options.color_intrinsics) {
+    reg_.registered = options.color_intrinsics->fx == 0.0 || options.color_intrinsics->fy == 0.0;
+    if (!reg_.registered) reg_.color_intrinsics = *options.color_intrinsics;
+    reg_.how = "option (--color-intrinsics)";
+  } else if (sidecar) {
+    reg_ = sidecar->color;
+    reg_.how = "recorded in " + side + (reg_.how.empty() ? std::string() : " (" + reg_.how + ")");
+  } else {
+    reg_.how = "assumed (no sidecar " + side + "; an .oni file records no color registration)";
+  }
+  if (!reg_.registered && (reg_.color_intrinsics.width <= 0 || reg_.color_intrinsics.height <= 0) && has_color_) {
+    reg_.color_intrinsics.width = color_.getVideoMode().getResolutionX();
+    reg_.color_intrinsics.height = color_.getVideoMode().getResolutionY();
+  }
   if (options.intrinsics) {
     intrinsics_ = *options.intrinsics;
     if (intrinsics_.width <= 0 || intrinsics_.height <= 0) {
@@ -265,6 +289,7 @@ void OniSource::open(const OniOptions& options) {
       vfov = 43.0 * kPi / 180.0;
     }
     intrinsics_ = PinholeIntrinsics::from_fov(w, h, hfov, vfov);
+    if (sidecar) intrinsics_ = sidecar->depth_intrinsics;  // exact, where the field of view loses cx, cy
   }
 
   if (depth_.start() != openni::STATUS_OK) fail("OpenNI2 cannot start its depth stream: " + oni_detail::openni_error());
@@ -428,8 +453,10 @@ std::optional<Frame> OniSource::next() {
   }
   px.depth_raw = std::move(d.pixels);
   const std::size_t index = delivered_++;
-  return make_owning_frame(std::move(px), ColorOrder::kRGB, d.metres_per_unit, intrinsics_, index,
-                           double(d.timestamp_us) * 1e-6);
+  Frame frame = make_owning_frame(std::move(px), ColorOrder::kRGB, d.metres_per_unit, intrinsics_, index,
+                                  double(d.timestamp_us) * 1e-6);
+  if (!reg_.registered && !frame.color.empty()) frame.color_intrinsics = reg_.color_intrinsics;
+  return frame;
 }
 
 }  // namespace

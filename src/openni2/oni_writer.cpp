@@ -31,6 +31,7 @@
 #include <ifs/openni2/oni.hpp>
 
 #include "oni_format.hpp"
+#include "oni_sidecar.hpp"
 
 namespace ifs {
 
@@ -334,11 +335,22 @@ void fov_of(const PinholeIntrinsics& k, int w, int h, double& hfov, double& vfov
 
 std::size_t write_oni_file(FrameSource& source, const std::string& path, const std::string& target,
                            const OniWriteOptions& o,
-                           const std::function<void(std::size_t, std::optional<std::size_t>)>& progress) {
+                           const std::function<void(std::size_t, std::optional<std::size_t>)>& progress,
+                           OniSidecar& sidecar) {
   std::optional<Frame> frame = source.next();
   if (!frame) throw std::runtime_error("cannot write '" + target + "': the source has no frames");
   if (frame->depth.empty()) throw std::runtime_error("cannot write '" + target + "': the frames have no depth");
   const int dw = frame->depth.width(), dh = frame->depth.height();
+  // What the sidecar records: the first frame's intrinsics and color registration.
+  sidecar.depth_intrinsics = frame->intrinsics;
+  if (sidecar.depth_intrinsics.width <= 0 || sidecar.depth_intrinsics.height <= 0) {
+    sidecar.depth_intrinsics.width = dw;
+    sidecar.depth_intrinsics.height = dh;
+  }
+  const ColorRegistration* known = find_color_registration(source);
+  sidecar.color.registered = frame->color_registered();
+  sidecar.color.color_intrinsics = sidecar.color.registered ? PinholeIntrinsics{} : frame->color_intrinsics;
+  sidecar.color.how = known ? known->how : std::string("assumed (the source records nothing)");
   const bool has_color = !frame->color.empty();
   const int cw = has_color ? frame->color.width : 0, ch = has_color ? frame->color.height : 0;
   if (std::size_t(dw) * dh * 2 > kMaxFrameBytes || std::size_t(cw) * ch * 3 > kMaxFrameBytes)
@@ -491,16 +503,28 @@ std::size_t write_oni(FrameSource& source, const std::string& path, const OniWri
                           " is outside 0-100 (0: uncompressed color)");
   if (path.empty()) throw InvalidArgument("write_oni: empty output path");
   // Written beside the target and renamed into place, so that a failure leaves no partial file.
+  // The sidecar too, checked before either is renamed; a stale sidecar of an earlier file of
+  // the same name goes when none is written.
   const std::string tmp = path + ".partial";
+  const std::string side = sidecar_path(path), side_tmp = side + ".partial";
   try {
-    const std::size_t n = write_oni_file(source, tmp, path, options, progress);
+    OniSidecar sidecar;
+    const std::size_t n = write_oni_file(source, tmp, path, options, progress, sidecar);
+    if (options.sidecar) write_sidecar(side_tmp, side, sidecar);
     std::error_code ec;
     fs::rename(tmp, path, ec);
     if (ec) throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+    if (options.sidecar) {
+      fs::rename(side_tmp, side, ec);
+      if (ec) throw std::runtime_error("cannot write '" + side + "': " + ec.message());
+    } else {
+      fs::remove(side, ec);
+    }
     return n;
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
+    fs::remove(side_tmp, ec);
     throw;
   }
 }

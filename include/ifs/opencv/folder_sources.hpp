@@ -26,9 +26,13 @@
 //  - Frames come in increasing timestamp; Frame::index as documented per kind.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <ifs/core/camera.hpp>
 #include <ifs/pipeline/frame_source.hpp>
@@ -39,9 +43,9 @@ namespace ifs {
 struct FolderOptions {
   /// Overrides any intrinsics file or default. Width/height 0: take the image size.
   std::optional<PinholeIntrinsics> intrinsics;
-  /// Intrinsics of the color camera when its images are not registered to depth. 7-Scenes
-  /// default: fx = fy = 525, cx = 320, cy = 240 (the Kinect v1 color camera, the approximation
-  /// used with 7-Scenes); an invalid value (fx = 0) declares color registered to depth.
+  /// Intrinsics of the color camera when its images are not registered to depth; an invalid
+  /// value (fx = 0) declares color registered to depth. Unset: measured (see
+  /// detect_color_registration).
   std::optional<PinholeIntrinsics> color_intrinsics;
   /// Frame rate for index-based timestamps (7-Scenes, pose lists; default 30 Hz). For TUM it
   /// only sets the value fps() reports (default: measured from the timestamps).
@@ -53,6 +57,63 @@ struct FolderOptions {
   std::string intrinsics_name;
 };
 
+/// How a source's color images relate to its depth images, and how that was decided.
+struct ColorRegistration {
+  /// True: a color pixel sees what the depth pixel of the same coordinates sees.
+  bool registered = true;
+  /// The color camera's intrinsics when !registered (pixels map through the rays, see
+  /// Frame::depth_to_color_pixel); invalid (fx = 0) when registered.
+  PinholeIntrinsics color_intrinsics;
+  /// How it was decided, for people: "measured (edge agreement 0.61 unregistered vs 0.32
+  /// registered)", "option (--color-intrinsics)", "assumed (...)", "recorded in FILE (...)".
+  std::string how;
+  /// The measurement (see detect_color_registration); NaN when none was made.
+  double agreement_registered = std::numeric_limits<double>::quiet_NaN();
+  double agreement_unregistered = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Implemented by sources that know their ColorRegistration (the folder sources, the ONI source).
+class ColorRegistrationInfo {
+ public:
+  virtual ~ColorRegistrationInfo() = default;
+  virtual const ColorRegistration& color_registration() const = 0;
+};
+
+/// The ColorRegistration of `source` or of the source it decorates (through SourceDecorator
+/// layers); nullptr when none of them knows one.
+inline const ColorRegistration* find_color_registration(const FrameSource& source) {
+  for (const FrameSource* s = &source; s != nullptr;) {
+    if (const auto* info = dynamic_cast<const ColorRegistrationInfo*>(s)) return &info->color_registration();
+    const auto* d = dynamic_cast<const SourceDecorator*>(s);
+    s = d ? &d->inner() : nullptr;
+  }
+  return nullptr;
+}
+
+/// The candidate color camera of the measurement: the Kinect v1 color camera as 7-Scenes
+/// approximates it, fx = fy = 525, cx = 320, cy = 240 at 640x480 (scaled to other sizes).
+PinholeIntrinsics kinect_v1_color_intrinsics(int width = 640, int height = 480);
+
+/// Margins of the decision: unregistered only when its edge agreement is at least
+/// kColorRegistrationMinGain higher (absolute) and kColorRegistrationMinRatio times the
+/// registered one; anything else is "registered".
+constexpr double kColorRegistrationMinGain = 0.05;
+constexpr double kColorRegistrationMinRatio = 1.25;
+
+/// Measures whether color is registered to depth on up to 5 frames spread over the sequence
+/// (pairs of color, depth image files; `metres_per_unit` of the depth, `depth_k` its
+/// intrinsics, width/height 0: the image size). The edge agreement of a hypothesis is the
+/// fraction of depth discontinuities (the nearer pixel of a jump of more than 3 cm and 4% of
+/// the depth) whose color pixel under that hypothesis lies within 2 px of a strong color edge
+/// (the strongest 10% of the image's Sobel gradients); "registered" looks at the same pixel,
+/// "unregistered" maps the depth pixel along its ray into kinect_v1_color_intrinsics. The
+/// unregistered hypothesis is chosen only with the margins above; too few discontinuities
+/// (< 500) or no readable frame: "assumed" registered. Images that cannot be read are skipped
+/// (next() reports them). Used by the folder sources when FolderOptions::color_intrinsics is
+/// unset.
+ColorRegistration detect_color_registration(const std::vector<std::pair<std::string, std::string>>& color_depth_files,
+                                            const PinholeIntrinsics& depth_k, double metres_per_unit);
+
 /// 7-Scenes / 3DMatch folder: frame-NNNNNN.color.(jpg|png), frame-NNNNNN.depth.png (16-bit mm),
 /// frame-NNNNNN.pose.txt (4x4 T_world_camera, row-major ASCII, optional; the rotation part is
 /// re-orthonormalised). Frames in order of their number; Frame::index = the number and
@@ -61,6 +122,9 @@ struct FolderOptions {
 /// else camera-intrinsics.txt or intrinsics.K.txt (3x3 K) in the folder or in the folder
 /// above it (3DMatch keeps it per scene, the frames in seq-NN/), else the 7-Scenes default
 /// fx = fy = 585, cx = 320, cy = 240. kind() "7scenes".
+/// Color registration (all folder kinds): FolderOptions::color_intrinsics when set, else
+/// measured by detect_color_registration (7-Scenes itself measures unregistered; the source
+/// implements ColorRegistrationInfo, find_color_registration finds it).
 /// Throws InputError for a folder without frames, a color image without its depth image (or
 /// the reverse), two files for one frame, and a malformed pose or intrinsics file.
 std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const FolderOptions& options = {});

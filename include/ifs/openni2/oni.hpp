@@ -20,6 +20,10 @@ struct OniOptions {
   /// point is then the image centre, as an .oni file records no more). A width or height of 0
   /// is filled in from the depth stream.
   std::optional<PinholeIntrinsics> intrinsics;
+  /// The color camera's intrinsics when color is not registered to depth; an invalid value
+  /// (fx = 0) declares it registered. Default: from the sidecar PATH.json that write_oni
+  /// writes (see there), else registered (an .oni file records no more).
+  std::optional<PinholeIntrinsics> color_intrinsics;
   /// How long a frame the recording declares may take to come before the file is called
   /// truncated or corrupt [ms]. Only ever waited out on a damaged file.
   int frame_timeout_ms = 3000;
@@ -32,6 +36,12 @@ struct OniOptions {
 /// stream gives frames with an empty color image. Timestamps are OpenNI's microseconds in
 /// seconds; Frame::index counts depth frames from 0; size() is the recorded depth frame count,
 /// which also ends the stream (OpenNI2 gives no end-of-file event). The frames own their pixels.
+/// When PATH.json (the sidecar write_oni writes) exists, the depth intrinsics (unless
+/// options.intrinsics is set) and the color registration (unless options.color_intrinsics is
+/// set) come from it; the source implements ColorRegistrationInfo (ifs/opencv/folder_sources.hpp)
+/// to say which. Throws InputError naming the sidecar when it is malformed (not JSON, fields
+/// missing or of the wrong type, intrinsics without finite non-zero fx and fy, a size other
+/// than the depth stream's).
 /// Throws InputError naming the file when it is missing, not an OpenNI recording, holds no
 /// frames or no depth stream, or is truncated; next() throws InputError for a frame that never
 /// arrives or cannot be decoded.
@@ -40,6 +50,7 @@ std::unique_ptr<FrameSource> open_oni(const std::string& path, const OniOptions&
 struct OniWriteOptions {
   bool compress_depth = true;   ///< OpenNI's lossless 16zT codec, else uncompressed
   int jpeg_quality = 95;        ///< color as JPEG (1-100); 0 writes uncompressed RGB888
+  bool sidecar = true;          ///< write PATH.json (intrinsics, color registration) beside it
 };
 
 /// Writes every frame of `source` to an .oni file (the OpenNI container, version 1.0.1.0, with
@@ -49,6 +60,13 @@ struct OniWriteOptions {
 /// rate (source.fps(), else from the timestamps), the field of view (from the first frame's
 /// intrinsics) and the timestamps (timestamp_s in whole microseconds) are recorded. The file is
 /// written next to `path` and renamed into place at the end, so a failure leaves no partial file.
+/// Beside it, the sidecar `path`.json (unless options.sidecar is false) records what the ONI
+/// container cannot: the first frame's exact depth intrinsics, whether color is registered to
+/// depth, the color intrinsics when not, and how that was decided (the source's
+/// ColorRegistration when it has one); open_oni reads it back. JSON:
+/// {"format": "ifs-oni-sidecar", "version": 1, "depth_intrinsics": {"fx","fy","cx","cy",
+/// "width","height"}, "color_registered": bool, "color_intrinsics": {...} (when not registered),
+/// "color_registration": "how"}. Written and checked before either file is renamed into place.
 /// Returns the number of frames written. `progress(i, n)` is called after each frame when set
 /// (i frames written, n = source.size()). Throws std::runtime_error when the file cannot be
 /// written or the frames cannot be stored (no depth, sizes that change, frames larger than
