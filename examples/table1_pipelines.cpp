@@ -46,10 +46,18 @@ Trajectory run_static(P& pipeline, const std::string& input, const SourceConfig&
   return t;
 }
 
+// The plan pins `--preset paper`: no guided matching, no dense fallback, OpenCV's ORB detector.
 PipelineSettings settings() {
   PipelineSettings ps;
   ps.keep_keyframe_pixels = false;
+  ps.guided.enabled = false;
+  ps.dense_fallback = false;
   return ps;
+}
+FeatureExtractor paper_extractor() {
+  FeatureSettings fs;
+  fs.orb_detector = OrbDetector::kOpenCv;
+  return FeatureExtractor(fs);
 }
 
 template <class Dense>
@@ -62,19 +70,19 @@ Dense dense() {
 // The plan's rows. Descriptors: ORB, brute force (the defaults); KLT: chained through the window.
 Trajectory klt(const std::string& in, const SourceConfig& sc) {
   Pipeline<PushOnly, WindowFeatureStore<WithFrame<FeatureExtractor>>, KltChainMatcher, ConsecutiveSelector> p(
-      {}, WindowFeatureStore<WithFrame<FeatureExtractor>>({FeatureExtractor{}}), KltChainMatcher{}, {}, {}, settings());
+      {}, WindowFeatureStore<WithFrame<FeatureExtractor>>({paper_extractor()}), KltChainMatcher{}, {}, {}, settings());
   return run_static(p, in, sc);
 }
 Trajectory descriptors(const std::string& in, const SourceConfig& sc) {
   Pipeline<PushOnly, WindowFeatureStore<FeatureExtractor>, BruteForceMatcher, ConsecutiveSelector> p(
-      {}, WindowFeatureStore<FeatureExtractor>(FeatureExtractor{}), BruteForceMatcher{}, {}, {}, settings());
+      {}, WindowFeatureStore<FeatureExtractor>(paper_extractor()), BruteForceMatcher{}, {}, {}, settings());
   return run_static(p, in, sc);
 }
 template <class Dense, class Matcher>
 Trajectory with_dense(const std::string& in, const SourceConfig& sc, DenseMode mode, bool keep_frame) {
   using Store = WindowFeatureStore<WithDenseCloud<FeatureExtractor, Dense>>;
   Pipeline<PushOnly, Store, Matcher, ConsecutiveSelector, DenseEstimator<Dense>> p(
-      {}, Store({FeatureExtractor{}, dense<Dense>(), keep_frame}), Matcher{}, {},
+      {}, Store({paper_extractor(), dense<Dense>(), keep_frame}), Matcher{}, {},
       DenseEstimator<Dense>(dense<Dense>(), RansacSvdEstimator{}, mode), settings());
   return run_static(p, in, sc);
 }
@@ -86,7 +94,7 @@ struct Row {
 };
 
 PipelineConfig config_of(const Row& r, const SourceConfig& sc) {
-  PipelineConfig c;
+  PipelineConfig c = apply_preset(PipelineConfig{}, "paper");
   c.selector = "consecutive";
   c.map = false;
   c.source = sc;

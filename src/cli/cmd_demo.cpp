@@ -22,8 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kHallwayFastThreshold = 7;
-
 struct DemoArgs {
   std::vector<std::string> inputs;
   std::string out_dir = "out/demo";
@@ -45,14 +43,8 @@ void run_demo(const DemoArgs& a) {
   const fs::path dir(a.out_dir);
   fs::create_directories(dir);
   std::vector<std::string> inputs = a.inputs;
-  // The hallway's walls are plain and low in contrast: ORB's FAST corners at OpenCV's threshold
-  // of 20 gray levels leave the plain stretch with 5-160 keypoints in its sharp frames, and IFS
-  // breaks there even at medium speed. Every method of the comparison gets the same lower
-  // threshold. (On textured input such as 7-Scenes the default 20 is better: 0.043 m ATE
-  // against 0.060 m at 7.)
-  std::vector<std::string> run_options;
+  // Every method runs at the library's defaults: no option is tuned to the hallway.
   if (inputs.empty()) {
-    run_options.push_back("--run-option=--orb-fast-threshold=" + std::to_string(kHallwayFastThreshold));
     std::vector<std::string> trials = a.trials;
     if (trials.size() == 1 && trials[0] == "all")
       trials = {"slow1", "slow2", "medium1", "medium2", "fast1", "fast2", "cart"};
@@ -70,13 +62,11 @@ void run_demo(const DemoArgs& a) {
   }
   std::string sel;
   for (const auto& s : a.selectors) sel += (sel.empty() ? "" : ",") + s;
-  std::printf("running %s on %zu input(s)%s\n", sel.c_str(), inputs.size(),
-              run_options.empty() ? "" : (" with ORB's FAST threshold at " + std::to_string(kHallwayFastThreshold)).c_str());
+  std::printf("running %s on %zu input(s)\n", sel.c_str(), inputs.size());
   std::fflush(stdout);
   std::vector<std::string> args = {"compare"};
   for (const auto& i : inputs) args.push_back(i);
   args.insert(args.end(), {"--selectors", sel, "--out", (dir / "report").string()});
-  args.insert(args.end(), run_options.begin(), run_options.end());
   run_step(args);
   std::printf("report: %s\ntables: %s\n", fs::absolute(dir / "report" / "report.html").string().c_str(),
               fs::absolute(dir / "report" / "results.md").string().c_str());

@@ -92,6 +92,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("INPUT", a->input, "Data-set folder (7-Scenes, TUM, pose list) or .oni file")->required();
   cmd->add_option("--out", a->out_dir, "Output folder (trajectory.tum, keyframes.txt, frames.csv, windows.csv, map.ply, run.json)")
       ->required();
+  cmd->add_option_function<std::string>(
+         "--preset", [a](const std::string& name) { a->config = apply_preset(a->config, name); },
+         "Start from a preset: default | paper (the papers' configuration: OpenCV ORB, RANSAC alone, no guided "
+         "matching, no dense fallback); the other options given override it")
+      ->trigger_on_parse();
   cmd->add_option("--selector", a->config.selector, "ifs | consecutive | stride | manual | sharpness")->capture_default_str();
   cmd->add_option("--window", a->config.window, "Window N: frames after the origin it may be registered to")->capture_default_str();
   cmd->add_option("--features", a->config.features, "orb | sift | akaze | brisk | surf (where OpenCV has it)")->capture_default_str();
@@ -117,9 +122,37 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--ratio", a->config.ratio, "Lowe's ratio test")->capture_default_str();
   cmd->add_flag("--mutual", a->config.mutual, "Keep only mutual nearest-neighbour matches");
   cmd->add_option("--estimator", a->config.estimator,
-                 "ransac (descriptor matches + RANSAC/SVD) | icp | plane-icp | gicp (dense, from identity) | "
-                 "hybrid (RANSAC refined by --dense; dense alone when RANSAC fails)")
+                 "auto (RANSAC on features for the selector; the chosen step refined by point-to-plane ICP; "
+                 "dense alone from the motion prediction where features fail) | ransac (descriptor matches + "
+                 "RANSAC/SVD) | icp | plane-icp | gicp (dense, from identity) | hybrid (RANSAC refined by --dense "
+                 "on every registration; dense alone when RANSAC fails)")
       ->capture_default_str();
+  cmd->add_flag_callback("--no-guided", [a] { a->config.guided.enabled = false; },
+                         "No motion-aware matching (registrations with few inliers retried on matches searched "
+                         "near the constant-velocity prediction)");
+  cmd->add_option("--guided-trigger", a->config.guided.trigger_inliers,
+                  "Registrations with fewer inliers than this are retried with guided matching")
+      ->capture_default_str();
+  cmd->add_option("--guided-radius", a->config.guided.radius_m,
+                  "Guided matching: search radius [m] around the predicted position (plus --guided-radius-per-m x depth)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--guided-radius-per-m", a->config.guided.radius_per_m, "Guided matching: radius growth per metre of depth")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag_callback("--no-dense-fallback", [a] { a->config.dense_fallback = false; },
+                         "No dense registration where no frame of a window has feature support (a tracking break "
+                         "instead)");
+  cmd->add_option("--refine-below", a->config.refine_below_inliers,
+                  "auto: keyframe steps with fewer RANSAC inliers than this are refined by point-to-plane ICP "
+                  "(0: none; more inliers: the features are trusted as they are)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--degenerate-eigenvalue", a->config.degenerate_eigenvalue,
+                  "auto: per-pair information eigenvalue below which a motion direction counts as unobserved "
+                  "(kept from the features or the prediction)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--correspondence", a->config.correspondence,
                  "descriptors (feature matching) | klt (Shi-Tomasi corners tracked by pyramidal KLT)")
       ->capture_default_str();

@@ -237,7 +237,7 @@ FrameRecord frame_of(const Row& r) {
 Selection::Rule rule_of(const Row& r, std::size_t k) {
   for (auto rule :
        {Selection::Rule::kFurthestMaximum, Selection::Rule::kFallbackBest, Selection::Rule::kNext,
-        Selection::Rule::kStride, Selection::Rule::kManual, Selection::Rule::kNone, Selection::Rule::kEnd})
+        Selection::Rule::kStride, Selection::Rule::kManual, Selection::Rule::kDense, Selection::Rule::kNone, Selection::Rule::kEnd})
     if (r.text(k) == rule_name(rule)) return rule;
   r.bad(k, "a selection rule", r.text(k));
 }

@@ -54,7 +54,14 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"correspondence", c.correspondence},
                             {"klt_mode", c.klt_mode},
                             {"dense", c.dense},
-                            {"dense_points", c.dense_points}};
+                            {"dense_points", c.dense_points},
+                            {"degenerate_eigenvalue", c.degenerate_eigenvalue},
+                            {"refine_below_inliers", c.refine_below_inliers},
+                            {"guided", c.guided.enabled},
+                            {"guided_trigger_inliers", c.guided.trigger_inliers},
+                            {"guided_radius_m", c.guided.radius_m},
+                            {"guided_radius_per_m", c.guided.radius_per_m},
+                            {"dense_fallback", c.dense_fallback}};
   return j.dump();
 }
 

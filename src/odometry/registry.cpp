@@ -35,6 +35,23 @@ EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
   return parts;
 }
 
+// `auto`: RANSAC on features for every window registration, the chosen step refined by
+// point-to-plane ICP, dense alone from the motion prediction where features fail; up to two
+// directions the geometry leaves unobserved (a corridor's axis) keep the features' or the
+// prediction's motion.
+EstimatorParts auto_parts(const PipelineConfig& c) {
+  IcpPointToPlane d;
+  d.settings.cloud.max_points = c.dense_points;
+  d.settings.max_degenerate_dof = 2;
+  d.settings.min_constraint_eigenvalue = c.degenerate_eigenvalue;
+  DenseEstimator<IcpPointToPlane> e(d, RansacSvdEstimator(c.ransac_settings()), DenseMode::kFeaturesFirst);
+  e.gate.refine_below_inliers = c.refine_below_inliers;
+  EstimatorParts parts;
+  parts.estimator = AnyRigidEstimator(std::move(e));
+  parts.make_cloud = [d](const Frame& f) { return std::make_shared<const PreparedCloud>(d.make_cloud(f)); };
+  return parts;
+}
+
 EstimatorParts hybrid_parts(const PipelineConfig& c) {
   if (c.dense == "icp") return dense_parts<IcpPointToPoint>(c, DenseMode::kHybrid);
   if (c.dense == "plane-icp") return dense_parts<IcpPointToPlane>(c, DenseMode::kHybrid);
@@ -57,6 +74,7 @@ const std::vector<SelectorEntry>& selector_registry() {
 
 const std::vector<EstimatorEntry>& estimator_registry() {
   static const std::vector<EstimatorEntry> entries = {
+      {"auto", auto_parts},
       {"ransac", [](const PipelineConfig& c) { return EstimatorParts{AnyRigidEstimator(RansacSvdEstimator(c.ransac_settings())), {}}; }},
       {"icp", [](const PipelineConfig& c) { return dense_parts<IcpPointToPoint>(c, DenseMode::kDenseOnly); }},
       {"plane-icp", [](const PipelineConfig& c) { return dense_parts<IcpPointToPlane>(c, DenseMode::kDenseOnly); }},

@@ -233,6 +233,62 @@ TEST(IcpPointToPlane, SinglePlaneIsDegenerate) {
   EXPECT_STREQ(r.failure, "degenerate geometry");
 }
 
+// A corridor along the camera's z: floor y = 0.9, ceiling y = -1.1, walls x = -1.0 and x = 1.0,
+// 0.5 to 4.5 m deep; no end wall, so nothing fixes the motion along z.
+std::vector<Eigen::Vector3d> corridor(int n, double noise_m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, noise_m);
+  auto lerp = [&](double a, double b) { return a + (b - a) * u01(rng); };
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double pick = u01(rng), z = lerp(0.5, 4.5);
+    Eigen::Vector3d p;
+    if (pick < 0.25)
+      p = {lerp(-1.0, 1.0), 0.9, z};
+    else if (pick < 0.5)
+      p = {lerp(-1.0, 1.0), -1.1, z};
+    else if (pick < 0.75)
+      p = {-1.0, lerp(-1.1, 0.9), z};
+    else
+      p = {1.0, lerp(-1.1, 0.9), z};
+    pts.push_back(p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  return pts;
+}
+
+TEST(IcpPointToPlane, CorridorAxisKeepsTheInitialEstimateWhenDegenerateDirectionsAreAllowed) {
+  const Pose T = motion(3.0, {0.3, 1.0, 0.2}, {0.05, -0.04, 0.30});  // 0.30 m along the corridor
+  const PointCloud origin = with_attributes(corridor(4000, 0.002, 21));
+  std::vector<Eigen::Vector3d> cpts = corridor(4000, 0.002, 22);
+  for (auto& p : cpts) p = T.inverse() * p;
+  const PointCloud cand = with_attributes(std::move(cpts));
+  // The initial estimate: right along the axis (z 0.30), wrong across it and in rotation.
+  Pose init = motion(0.0, {0, 0, 1}, {0.0, 0.0, 0.30});
+
+  IcpPointToPlane strict;  // degenerate geometry is a failure
+  EXPECT_FALSE(strict.register_clouds(origin, cand, init).valid);
+
+  IcpPointToPlane icp;
+  icp.settings.max_degenerate_dof = 2;
+  icp.settings.min_constraint_eigenvalue = 0.005;
+  const RigidResult r = icp.register_clouds(origin, cand, init);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_EQ(r.degenerate_dof, 1);
+  // The observed directions recovered, the axis kept from the initial estimate.
+  EXPECT_LT(rotation_error_deg(r.T_origin_candidate, T), 0.3);
+  EXPECT_NEAR(r.T_origin_candidate.translation().x(), T.translation().x(), 0.01);
+  EXPECT_NEAR(r.T_origin_candidate.translation().y(), T.translation().y(), 0.01);
+  EXPECT_NEAR(r.T_origin_candidate.translation().z(), 0.30, 0.03);
+
+  // From an initial estimate 0.2 m off along the axis, the axis stays where it started: the
+  // geometry cannot say (the plain Gauss-Newton step would slide on noise).
+  init.translation().z() = 0.10;
+  const RigidResult off = icp.register_clouds(origin, cand, init);
+  ASSERT_TRUE(off.valid) << off.failure;
+  EXPECT_NEAR(off.T_origin_candidate.translation().z(), 0.10, 0.03);
+}
+
 TEST(GeneralizedIcp, RecoversTransformOnNoisyResampledClouds) {
   const Pose T = motion(6.0, {0.2, 1.0, 0.1}, {0.06, -0.03, 0.04});
   const PointCloud origin = with_attributes(room_corner(3000, 0.002, 11));

@@ -44,6 +44,17 @@ inline PoseDifference pose_difference(const Pose& A, const Pose& B) {
   return {E.translation().norm(), rotation_angle_rad(E.linear()) * detail::kDegPerRad};
 }
 
+/// The motion T scaled by s along its own screw, to first order: the rotation's angle times s
+/// about the same axis, the translation times s. Constant-velocity prediction: the motion per
+/// frame of a step over g frames is scale_motion(T, 1 / g), over k frames scale_motion(T, k / g).
+inline Pose scale_motion(const Pose& T, double s) {
+  const Eigen::AngleAxisd aa(Eigen::Matrix3d(T.linear()));
+  Pose out = Pose::Identity();
+  out.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+  out.translation() = T.translation() * s;
+  return out;
+}
+
 /// Projects a near-rotation matrix onto SO(3) (nearest in Frobenius norm).
 inline Eigen::Matrix3d orthonormalize(const Eigen::Matrix3d& M) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);

@@ -24,7 +24,10 @@ struct KeyframeRow {
   int segment = 0;
   int inliers = 0;             ///< to the reference keyframe; 0 at a segment start
   double rmse_m = 0.0;         ///< the registration's inlier RMSE
-  std::string path = "start";  ///< "start" at a segment start, else the estimator path (RigidResult::method)
+  /// "start" at a segment start, else the estimator path (RigidResult::method), with
+  /// "+guided" when the matches were guided by the motion prediction and "/dofN" when N
+  /// directions were unobserved (kept from the features or the prediction): "ransac+icp/dof1".
+  std::string path = "start";
   std::optional<std::size_t> reference_frame_index;  ///< unset ("-") at a segment start
 };
 
@@ -36,7 +39,11 @@ inline KeyframeRow keyframe_row(const KeyframeEvent& k) {
   r.segment = k.segment;
   r.inliers = k.segment_start ? 0 : k.registration.inliers;
   r.rmse_m = k.registration.inlier_rmse_m;
-  r.path = k.segment_start ? "start" : k.registration.method;
+  if (!k.segment_start) {
+    r.path = k.registration.method;
+    if (k.registration.guided) r.path += "+guided";
+    if (k.registration.degenerate_dof > 0) r.path += "/dof" + std::to_string(k.registration.degenerate_dof);
+  }
   r.reference_frame_index = k.reference_frame_index;
   return r;
 }

@@ -136,14 +136,33 @@ class AnyRigidEstimator {
       else
         return e->estimate(c);
     };
+    if constexpr (traits::has_refine_v<E, FrameData>)
+      refine_ = [e](const RigidResult& r, const FrameData& o, const FrameData& k) { return e->refine(r, o, k); };
+    if constexpr (traits::has_estimate_dense_v<E, FrameData>)
+      dense_ = [e](const FrameData& o, const FrameData& k, const Pose& initial) { return e->estimate_dense(o, k, initial); };
   }
   RigidResult estimate(const Correspondences& c, const FrameData& origin, const FrameData& candidate) const {
     if (!estimate_) throw InvalidArgument("AnyRigidEstimator: empty (no estimator assigned)");
     return estimate_(c, origin, candidate);
   }
+  /// The wrapped estimator's refine(), or `r` unchanged when it has none.
+  RigidResult refine(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
+    return refine_ ? refine_(r, origin, candidate) : r;
+  }
+  /// Whether the wrapped estimator has estimate_dense() (the pipeline's dense fallback needs it).
+  bool dense_available() const noexcept { return bool(dense_); }
+  /// The wrapped estimator's estimate_dense(), or an invalid result when it has none.
+  RigidResult estimate_dense(const FrameData& origin, const FrameData& candidate, const Pose& initial) const {
+    if (dense_) return dense_(origin, candidate, initial);
+    RigidResult r;
+    r.failure = "the estimator has no dense registration";
+    return r;
+  }
 
  private:
   std::function<RigidResult(const Correspondences&, const FrameData&, const FrameData&)> estimate_;
+  std::function<RigidResult(const RigidResult&, const FrameData&, const FrameData&)> refine_;
+  std::function<RigidResult(const FrameData&, const FrameData&, const Pose&)> dense_;
 };
 
 /// The pipeline composed at run time: one instantiation for every configuration.

@@ -7,10 +7,12 @@
 #include <optional>
 #include <string>
 
+#include <ifs/core/error.hpp>
 #include <ifs/core/feature_settings.hpp>
 #include <ifs/pipeline/records.hpp>
 #include <ifs/pipeline/selectors.hpp>
 #include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/registration/dense.hpp>
 #include <ifs/registration/point_cloud.hpp>
 #include <ifs/registration/ransac.hpp>
 
@@ -55,9 +57,15 @@ struct PipelineConfig {
   std::string correspondence = "descriptors";  ///< descriptors | klt
   std::string klt_mode = "chain";              ///< chain | direct
   // Registration (registry names: ransac, icp, plane-icp, gicp, hybrid).
-  std::string estimator = "ransac";
+  std::string estimator = "auto";
   std::string dense = "gicp";  ///< the hybrid's refinement: icp | plane-icp | gicp
   int dense_points = CloudSettings{}.max_points;
+  /// `auto`: information-matrix eigenvalue (per pair) below which a direction counts as unobserved.
+  double degenerate_eigenvalue = 0.005;
+  /// `auto`: keyframe steps with fewer RANSAC inliers than this are refined by ICP (0: none).
+  int refine_below_inliers = RefineGate{}.refine_below_inliers;
+  GuidedSettings guided;                               ///< motion-aware matching
+  bool dense_fallback = PipelineSettings{}.dense_fallback;
   double ransac_threshold_m = RansacSettings{}.inlier_threshold_m;
   int ransac_iterations = RansacSettings{}.max_iterations;
   int min_inliers = RansacSettings{}.min_inliers;
@@ -76,6 +84,8 @@ struct PipelineConfig {
     ps.window_size = window;
     ps.keep_keyframe_pixels = map;
     ps.backtrack = backtrack;
+    ps.guided = guided;
+    ps.dense_fallback = dense_fallback;
     return ps;
   }
   /// RANSAC's settings.
@@ -107,5 +117,30 @@ struct PipelineConfig {
     return fs;
   }
 };
+
+/// The presets `ifs run --preset NAME` starts from (options given with it override):
+///   "default"  the library's defaults (PipelineConfig{}).
+///   "paper"    the configuration the papers' rows were measured with before the robust defaults
+///              (ifs 0.1): OpenCV's ORB detector, RANSAC alone (no dense refinement or fallback),
+///              no guided matching. Plans that reproduce the papers' tables name it, so their
+///              rows do not move when the defaults change.
+/// Throws InvalidArgument naming the presets for any other name.
+inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
+  if (name == "default") {
+    const SourceConfig source = c.source;
+    c = PipelineConfig{};
+    c.source = source;
+    return c;
+  }
+  if (name == "paper") {
+    c.orb_detector = orb_detector_name(OrbDetector::kOpenCv);
+    c.orb_fast_threshold = 20;
+    c.estimator = "ransac";
+    c.guided.enabled = false;
+    c.dense_fallback = false;
+    return c;
+  }
+  throw InvalidArgument("--preset '" + name + "': expected default or paper");
+}
 
 }  // namespace ifs

@@ -187,6 +187,33 @@ template <class E, class F = FrameFeatures>
 inline constexpr bool has_frame_estimate_v = detected_exact_v<RigidResult, estimate_frames_t, E, F>;
 template <class E, class F = FrameFeatures>
 inline constexpr bool is_rigid_estimator_v = has_estimate_v<E> || has_frame_estimate_v<E, F>;
+// Optional hooks:
+//   RigidResult refine(const RigidResult& r, const F& origin, const F& candidate) const;
+//            the chosen keyframe step only (once per keyframe, not per window frame): a
+//            costlier estimate started from r (dense alignment), or r itself
+//   RigidResult estimate_dense(const F& origin, const F& candidate, const Pose& initial) const;
+//            a registration without feature matches, started from `initial` (a motion
+//            prediction): the pipeline's dead-end fallback when no frame of a window has
+//            feature support (PipelineSettings::dense_fallback)
+template <class E, class F>
+using refine_t = decltype(std::declval<const E&>().refine(std::declval<const RigidResult&>(), std::declval<const F&>(),
+                                                          std::declval<const F&>()));
+template <class E, class F>
+using estimate_dense_t = decltype(std::declval<const E&>().estimate_dense(std::declval<const F&>(), std::declval<const F&>(),
+                                                                          std::declval<const Pose&>()));
+template <class E, class F = FrameFeatures>
+inline constexpr bool has_refine_v = detected_exact_v<RigidResult, refine_t, E, F>;
+template <class E, class F = FrameFeatures>
+inline constexpr bool has_estimate_dense_v = detected_exact_v<RigidResult, estimate_dense_t, E, F>;
+//   bool dense_available() const;   run-time wrappers: whether estimate_dense() is real
+template <class E> using dense_available_t = decltype(std::declval<const E&>().dense_available());
+template <class E>
+bool dense_available(const E& estimator) {
+  if constexpr (detected_exact_v<bool, dense_available_t, E>)
+    return estimator.dense_available();
+  else
+    return true;
+}
 
 // ---- NeighbourIndex (the ICP estimators' nearest-neighbour search) ------------------------------
 // Required (default constructible):

@@ -20,6 +20,7 @@
 #include <ifs/pipeline/contracts.hpp>
 #include <ifs/pipeline/records.hpp>
 #include <ifs/pipeline/window.hpp>
+#include <ifs/registration/guided_matching.hpp>
 #include <ifs/registration/ransac.hpp>
 #include <ifs/registration/rigid.hpp>
 
@@ -125,7 +126,7 @@ class Pipeline {
   /// Registers `candidate` to `origin` with the pipeline's matcher and estimator, as every
   /// window registration does, outside the pipeline's bookkeeping (not counted in times()).
   RigidResult register_features(const Features& origin, const Features& candidate) {
-    return register_timed(origin, candidate, nullptr);
+    return register_timed(origin, candidate, nullptr, nullptr);
   }
 
   const StageTimes& times() const noexcept { return times_; }
@@ -183,6 +184,7 @@ class Pipeline {
   // The window of the first n buffered frames, registered to `ref` (the origin, or the keyframe
   // before it when backtracking).
   Window make_window(std::size_t n, const Reference& ref) {
+    anchors_.clear();
     std::vector<WindowFrame> frames;
     frames.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -198,18 +200,42 @@ class Pipeline {
 
   Evaluation register_position(const Features& ref, std::size_t pos) {
     Entry& cand = buffer_[pos];
-    cand.last_result = register_timed(ref, *cand.features, &times_);
+    const Pose predicted = predict(ref.frame_index, cand.frame.index);
+    cand.last_result = register_timed(ref, *cand.features, &times_, &predicted);
     cand.last_eval = Evaluation{cand.last_result.valid, cand.last_result.inliers, cand.last_result.T_origin_candidate};
+    if (cand.last_result.valid) anchors_.emplace_back(cand.frame.index, cand.last_result.T_origin_candidate);
     return *cand.last_eval;
+  }
+
+  // The predicted motion from the reference frame `ref_index` to frame `index`: the window's
+  // nearest earlier registered frame (or the reference itself), carried forward at the
+  // constant velocity of the last keyframe step (no velocity at a segment's start: standing).
+  Pose predict(std::size_t ref_index, std::size_t index) const {
+    std::size_t from = ref_index;
+    Pose base = Pose::Identity();
+    for (const auto& [i, T] : anchors_)
+      if (i < index && i >= from) from = i, base = T;
+    if (!velocity_) return base;
+    return base * scale_motion(*velocity_, double(index - from));
   }
 
   // Window::relate: frame b of the window registered to frame a (a selector's check).
   Evaluation register_pair(std::size_t a, std::size_t b) {
-    const RigidResult r = register_timed(*buffer_[a].features, *buffer_[b].features, &times_);
+    const RigidResult r = register_timed(*buffer_[a].features, *buffer_[b].features, &times_, nullptr);
     return Evaluation{r.valid, r.inliers, r.T_origin_candidate};
   }
 
-  RigidResult register_timed(const Features& origin, const Features& candidate, StageTimes* times) {
+  RigidResult estimate(const Correspondences& c, const Features& origin, const Features& candidate) const {
+    if constexpr (traits::has_frame_estimate_v<Estimator, Features>)
+      return estimator.estimate(c, origin, candidate);
+    else
+      return estimator.estimate(c);
+  }
+
+  // Registers candidate to origin; with a prediction, a result below the guided trigger is
+  // retried on guided matches (descriptor matchers only) and the better-supported one kept.
+  RigidResult register_timed(const Features& origin, const Features& candidate, StageTimes* times,
+                             const Pose* prediction) {
     const auto t0 = Clock::now();
     Correspondences c;
     if constexpr (traits::gives_correspondences_v<Matcher, Features>) {
@@ -219,11 +245,17 @@ class Pipeline {
       c = lift_matches(origin, candidate, matches);
     }
     const auto t1 = Clock::now();
-    RigidResult r;
-    if constexpr (traits::has_frame_estimate_v<Estimator, Features>)
-      r = estimator.estimate(c, origin, candidate);
-    else
-      r = estimator.estimate(c);
+    RigidResult r = estimate(c, origin, candidate);
+    if constexpr (!traits::gives_correspondences_v<Matcher, Features>) {
+      const GuidedSettings& g = settings.guided;
+      if (prediction && g.enabled && (!r.valid || r.inliers < g.trigger_inliers)) {
+        RigidResult guided = estimate(guided_correspondences(origin, candidate, *prediction, g), origin, candidate);
+        if (guided.valid && (!r.valid || guided.inliers > r.inliers)) {
+          r = std::move(guided);
+          r.guided = true;
+        }
+      }
+    }
     if (times) {
       times->matching_s += std::chrono::duration<double>(t1 - t0).count();
       times->ransac_s += seconds_since(t1);
@@ -261,7 +293,14 @@ class Pipeline {
     for (std::size_t i = 0; i < p; ++i) release_entry(buffer_[i], out, false);
     Entry chosen = std::move(buffer_[p]);
     buffer_.erase(buffer_.begin(), buffer_.begin() + std::ptrdiff_t(p) + 1);
+    if constexpr (traits::has_refine_v<Estimator, Features>) {
+      const auto t0 = Clock::now();
+      chosen.last_result = estimator.refine(chosen.last_result, *ref.features, *chosen.features);
+      times_.ransac_s += seconds_since(t0);
+    }
     chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
+    if (chosen.frame.index > ref.frame_index)
+      velocity_ = scale_motion(chosen.last_result.T_origin_candidate, 1.0 / double(chosen.frame.index - ref.frame_index));
     // After a backtrack the reference stays the keyframe before the next origin: the dead end
     // is not one to return to.
     previous_ = backtracked ? ref : reference_of(*origin_);
@@ -304,6 +343,18 @@ class Pipeline {
       buffer_.clear();
       return;
     }
+    if constexpr (traits::has_estimate_dense_v<Estimator, Features>) {
+      if (settings.dense_fallback && traits::dense_available(estimator)) {
+        if (const std::optional<std::size_t> p = dense_choice(n, out)) {
+          if (pending_start_) {
+            emit_keyframe(out, true);
+            pending_start_ = false;
+          }
+          advance(out, *p, reference_of(*origin_), /*backtracked=*/false);
+          return;
+        }
+      }
+    }
     if (pending_start_) {
       // A segment starts only at a frame that registers to a frame of its window: this one
       // does not, so it is dropped and the next frame is tried (no new break is declared).
@@ -331,6 +382,49 @@ class Pipeline {
     start_segment(out);
   }
 
+  // The dense fallback on the first n buffered frames (PipelineSettings::dense_fallback): each
+  // registered densely to the origin from its prediction; the furthest valid one whose overlap
+  // is within 10% of the best. Recorded as a window with rule kDense (inliers: 0, the features
+  // gave none; the dense pairs are in the keyframe's registration).
+  std::optional<std::size_t> dense_choice(std::size_t n, StepOutput& out) {
+    const Reference ref = reference_of(*origin_);
+    anchors_.clear();
+    WindowRecord rec;
+    rec.origin_frame_index = ref.frame_index;
+    std::vector<double> overlap(n, -1.0);
+    double best = 0.0;
+    const auto t0 = Clock::now();
+    for (std::size_t i = 0; i < n; ++i) {
+      Entry& cand = buffer_[i];
+      const Pose predicted = predict(ref.frame_index, cand.frame.index);
+      RigidResult r = estimator.estimate_dense(*ref.features, *cand.features, predicted);
+      ++times_.registrations;
+      rec.frame_indices.push_back(cand.frame.index);
+      rec.inliers.push_back(0);
+      rec.valid.push_back(r.valid);
+      if (r.valid) {
+        overlap[i] = r.correspondences > 0 ? double(r.inliers) / double(r.correspondences) : 0.0;
+        best = std::max(best, overlap[i]);
+        anchors_.emplace_back(cand.frame.index, r.T_origin_candidate);
+      }
+      cand.last_result = std::move(r);
+      cand.last_result.inliers = 0;  // feature inliers: none (the histogram's count)
+      cand.last_eval = Evaluation{cand.last_result.valid, 0, cand.last_result.T_origin_candidate};
+    }
+    times_.ransac_s += seconds_since(t0);
+    std::optional<std::size_t> chosen;
+    for (std::size_t i = n; i-- > 0;)
+      if (overlap[i] >= 0.0 && overlap[i] >= 0.9 * best) {
+        chosen = i;
+        break;
+      }
+    rec.selection.rule = chosen ? Selection::Rule::kDense : Selection::Rule::kNone;
+    rec.selection.chosen = chosen;
+    if (chosen) rec.chosen_frame_index = buffer_[*chosen].frame.index;
+    out.windows.push_back(std::move(rec));
+    return chosen;
+  }
+
   void start_segment(StepOutput& out) {
     while (!buffer_.empty() && buffer_.front().features->size() < settings.min_features) {
       release_entry(buffer_.front(), out, false);
@@ -342,6 +436,7 @@ class Pipeline {
     buffer_.pop_front();
     origin_->pose = last_pose_;
     origin_->last_result = RigidResult{};
+    velocity_.reset();  // a segment starts with no motion known
     pending_start_ = true;  // a keyframe once it registers to a frame of its window
     for (auto& e : buffer_) e.last_eval.reset();
   }
@@ -389,6 +484,8 @@ class Pipeline {
   std::optional<Entry> origin_;
   std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
+  std::optional<Pose> velocity_;  ///< motion per frame of the last keyframe step
+  std::vector<std::pair<std::size_t, Pose>> anchors_;  ///< the current window's registered frames: index, T_ref_frame
   int segment_ = 0;
   bool pending_start_ = false;
   StageTimes times_;

@@ -11,6 +11,7 @@
 #include <ifs/core/frame.hpp>
 #include <ifs/core/pose.hpp>
 #include <ifs/pipeline/window.hpp>
+#include <ifs/registration/guided_matching.hpp>
 #include <ifs/registration/rigid_result.hpp>
 
 namespace ifs {
@@ -28,6 +29,18 @@ struct PipelineSettings {
   /// stays in the trajectory and the next one is registered to the keyframe before it.
   /// Selectors may opt out (`static constexpr bool backtracks = false`: the manual list).
   bool backtrack = true;
+  /// Motion-aware matching: a registration with too few inliers is retried with matches
+  /// searched near a motion prediction (GuidedSettings). The prediction is the window's nearest
+  /// earlier registered frame (the origin itself for the first), carried forward at the
+  /// constant velocity of the last keyframe step; it only narrows the search: the pose is the
+  /// registration's own. Needs descriptor matches (not KLT correspondences).
+  GuidedSettings guided;
+  /// When no frame of a window registers by features, to the origin nor (backtracking) to the
+  /// keyframe before it, frames are registered densely (the estimator's estimate_dense, from the
+  /// prediction) before a tracking break is declared: the furthest frame whose dense
+  /// registration is valid, with an overlap within 10% of the window's best, becomes the next
+  /// origin (rule "dense"). Directions the geometry leaves unobserved keep the prediction.
+  bool dense_fallback = true;
 };
 
 /// A keyframe: a frame selected as origin, with its pose.

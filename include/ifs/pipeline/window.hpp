@@ -92,6 +92,7 @@ struct Selection {
     kNext,             ///< consecutive / sharpness: the next (sharp) frame
     kStride,           ///< stride: the k-th frame
     kManual,           ///< manual: the next listed keyframe
+    kDense,            ///< no feature support in the window: the pipeline's dense fallback
     kNone,             ///< nothing can be registered: a tracking break
     kEnd,              ///< the selector wants no further keyframes (manual list exhausted)
   };
@@ -119,6 +120,7 @@ inline const char* rule_name(Selection::Rule r) {
     case Selection::Rule::kNext: return "next";
     case Selection::Rule::kStride: return "stride";
     case Selection::Rule::kManual: return "manual";
+    case Selection::Rule::kDense: return "dense";
     case Selection::Rule::kNone: return "break";
     case Selection::Rule::kEnd: return "end";
   }

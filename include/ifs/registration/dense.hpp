@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <string_view>
 #include <utility>
 
 #include <ifs/core/features.hpp>
@@ -55,6 +56,24 @@ struct WithFrame {
 enum class DenseMode {
   kDenseOnly,  ///< ICP from identity (the frames' visual matches are ignored)
   kHybrid,     ///< RANSAC, refined by ICP; ICP from identity when RANSAC is invalid
+  /// Features first, dense where it pays (the `auto` estimator): every window registration is
+  /// RANSAC alone (the selector's histogram); the chosen keyframe step is refined by ICP
+  /// (refine(), once per keyframe); where no frame of a window has feature support, the
+  /// pipeline registers densely from its motion prediction (estimate_dense()).
+  kFeaturesFirst,
+};
+
+/// How DenseEstimator in kFeaturesFirst mode accepts its refinement of a RANSAC step.
+struct RefineGate {
+  /// Steps RANSAC supports with at least this many inliers are well conditioned and kept as
+  /// they are; ICP refines the weaker ones. (On 7-Scenes, where keyframe steps have 80-300
+  /// inliers, refining every step lowered the per-step error but added a bias that drift
+  /// accumulates; see the generalisation protocol.) 0: never refine.
+  int refine_below_inliers = 60;
+  /// The refined pose may differ from RANSAC's by at most this much, else RANSAC's is kept
+  /// (ICP slid into another minimum: the features disagree with it).
+  double max_translation_m = 0.10;
+  double max_rotation_deg = 5.0;
 };
 
 /// A RigidEstimator over the clouds that WithDenseCloud keeps in FrameData. The result's `method` says which
@@ -66,11 +85,13 @@ class DenseEstimator {
   Dense dense;
   RansacSvdEstimator visual;
   DenseMode mode = DenseMode::kHybrid;
+  RefineGate gate;
 
   DenseEstimator() = default;
   DenseEstimator(Dense d, RansacSvdEstimator v, DenseMode m) : dense(std::move(d)), visual(std::move(v)), mode(m) {}
 
   RigidResult estimate(const Correspondences& c, const FrameData& origin, const FrameData& candidate) const {
+    if (mode == DenseMode::kFeaturesFirst) return visual.estimate(c);
     const PreparedCloud* o = origin.cloud.get();
     const PreparedCloud* k = candidate.cloud.get();
     if (mode == DenseMode::kHybrid) {
@@ -91,6 +112,39 @@ class DenseEstimator {
     RigidResult d = o && k ? dense.register_prepared(*o, k->cloud(), Pose::Identity()) : RigidResult{};
     if (!o || !k) d.failure = "no point cloud (no depth)";
     d.method = "icp";
+    return d;
+  }
+
+  /// kFeaturesFirst: a valid RANSAC step with fewer than gate.refine_below_inliers inliers
+  /// refined by ICP from it, kept when ICP is valid and
+  /// within `gate` of it (method "ransac+icp"; inliers stay RANSAC's; directions the geometry
+  /// does not observe keep RANSAC's motion when the dense settings allow degenerate ones);
+  /// otherwise, and in the other modes, `r` unchanged.
+  RigidResult refine(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
+    if (mode != DenseMode::kFeaturesFirst || !r.valid || !origin.cloud || !candidate.cloud) return r;
+    if (r.inliers >= gate.refine_below_inliers) return r;  // well conditioned: the features' own
+    if (std::string_view(r.method) != "ransac") return r;  // a dense result already
+    RigidResult refined = dense.register_prepared(*origin.cloud, candidate.cloud->cloud(), r.T_origin_candidate);
+    if (!refined.valid) return r;
+    const PoseDifference d = pose_difference(r.T_origin_candidate, refined.T_origin_candidate);
+    if (d.translation_m > gate.max_translation_m || d.rotation_deg > gate.max_rotation_deg) return r;
+    RigidResult out = r;
+    out.T_origin_candidate = refined.T_origin_candidate;
+    out.degenerate_dof = refined.degenerate_dof;
+    out.method = "ransac+icp";
+    return out;
+  }
+
+  /// Dense registration from `initial` (the pipeline's motion prediction): method "icp", or
+  /// "icp+prediction" where degenerate directions kept the prediction.
+  RigidResult estimate_dense(const FrameData& origin, const FrameData& candidate, const Pose& initial) const {
+    if (!origin.cloud || !candidate.cloud) {
+      RigidResult r;
+      r.failure = "no point cloud (no depth)";
+      return r;
+    }
+    RigidResult d = dense.register_prepared(*origin.cloud, candidate.cloud->cloud(), initial);
+    d.method = d.degenerate_dof > 0 ? "icp+prediction" : "icp";
     return d;
   }
 };

@@ -146,6 +146,7 @@ class BasicIcpPointToPlane : public detail::IcpEntryPoints<BasicIcpPointToPlane<
     auto step = [&](const std::vector<detail::IcpPair>& pairs, const Pose& T) -> std::optional<Pose> {
       Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+      double wsum = 0.0;
       for (const auto& p : pairs) {
         const Eigen::Vector3d q = origin.points[std::size_t(p.o)];
         const Eigen::Vector3d& n = origin.normals[std::size_t(p.o)];
@@ -155,8 +156,12 @@ class BasicIcpPointToPlane : public detail::IcpEntryPoints<BasicIcpPointToPlane<
         const double e = n.dot(pc - q);
         H.noalias() += p.w * J * J.transpose();
         g.noalias() += p.w * e * J;
+        wsum += p.w;
       }
-      const auto x = detail::solve_normal_equations(H, g);
+      const auto x = settings.max_degenerate_dof > 0
+                         ? detail::solve_observed_directions(H, g, wsum, settings.min_constraint_eigenvalue,
+                                                             settings.max_degenerate_dof)
+                         : detail::solve_normal_equations(H, g);
       if (!x) return std::nullopt;
       return detail::apply_twist(*x, T);
     };

@@ -41,6 +41,14 @@ struct IcpSettings {
   /// pair count) below this is invalid. Checked where the origin has normals, and every
   /// Gauss-Newton step is refused below it.
   double min_constraint_eigenvalue = 1e-3;
+  /// Point-to-plane only: up to this many degenerate directions are not a failure. Each
+  /// Gauss-Newton step then moves the estimate only along the information matrix's eigenvectors
+  /// whose eigenvalue (per matched pair) is at least min_constraint_eigenvalue; along the others
+  /// the estimate keeps the initial one (solution remapping, Zhang, Kaess and Singh 2016): a
+  /// corridor's walls say nothing about the motion along its axis, so that component stays
+  /// what the caller's initial estimate (features, a motion prediction) says. The result's
+  /// `degenerate_dof` counts them. 0: degenerate geometry is invalid, as above.
+  int max_degenerate_dof = 0;
   // ---- Kinect depth-noise weights ----
   /// Weight each pair by 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2) with the axial noise
   /// sigma(z) = depth_noise_base_m + depth_noise_m_per_m2 * (z - depth_noise_offset_m)^2

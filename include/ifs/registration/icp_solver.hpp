@@ -117,6 +117,31 @@ inline std::optional<Eigen::Matrix<double, 6, 1>> solve_normal_equations(const E
   return x;
 }
 
+/// Solves H x = -g where the geometry observes the motion, and leaves x at 0 along the
+/// eigenvectors of H whose eigenvalue per unit weight (H / weight_sum) is below
+/// `min_eigenvalue` (solution remapping): at most `max_degenerate` of them, else nullopt.
+inline std::optional<Eigen::Matrix<double, 6, 1>> solve_observed_directions(const Eigen::Matrix<double, 6, 6>& H,
+                                                                            const Eigen::Matrix<double, 6, 1>& g,
+                                                                            double weight_sum, double min_eigenvalue,
+                                                                            int max_degenerate) {
+  if (!H.allFinite() || !g.allFinite() || !(weight_sum > 0.0)) return std::nullopt;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(H);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
+  int degenerate = 0;
+  for (int i = 0; i < 6; ++i) {
+    const double ev = es.eigenvalues()(i);
+    if (!(ev / weight_sum >= min_eigenvalue)) {
+      ++degenerate;
+      continue;
+    }
+    const Eigen::Matrix<double, 6, 1> v = es.eigenvectors().col(i);
+    x -= v * (v.dot(g) / ev);
+  }
+  if (degenerate > max_degenerate || !x.allFinite()) return std::nullopt;
+  return x;
+}
+
 /// Unit normal of a GICP covariance: the eigenvector of its smallest eigenvalue.
 inline Eigen::Vector3d covariance_normal(const Eigen::Matrix3d& C) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
@@ -126,9 +151,9 @@ inline Eigen::Vector3d covariance_normal(const Eigen::Matrix3d& C) {
 /// Smallest eigenvalue of the mean point-to-plane information matrix J J^T, J = [p x n; n]:
 /// how well the matched surfaces pin down the least constrained motion (1 m of translation or
 /// 1 rad of rotation about the camera moves the residual by sqrt(this) m on average).
-inline double constraint_eigenvalue(const PointCloud& origin, const PointCloud& cand, const std::vector<IcpPair>& pairs,
-                                    const Pose& T) {
-  if (pairs.empty()) return 0.0;
+inline Eigen::Matrix<double, 6, 1> constraint_eigenvalues(const PointCloud& origin, const PointCloud& cand,
+                                                           const std::vector<IcpPair>& pairs, const Pose& T) {
+  if (pairs.empty()) return Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   for (const IcpPair& p : pairs) {
     const Eigen::Vector3d& n = origin.normals[std::size_t(p.o)];
@@ -138,7 +163,11 @@ inline double constraint_eigenvalue(const PointCloud& origin, const PointCloud& 
   }
   H /= double(pairs.size());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(H, Eigen::EigenvaluesOnly);
-  return es.eigenvalues()(0);
+  return es.eigenvalues();
+}
+inline double constraint_eigenvalue(const PointCloud& origin, const PointCloud& cand, const std::vector<IcpPair>& pairs,
+                                    const Pose& T) {
+  return constraint_eigenvalues(origin, cand, pairs, T)(0);
 }
 
 /// The shared ICP loop. `step(pairs, T)` returns the next estimate, or nullopt for degenerate
@@ -208,13 +237,18 @@ RigidResult run_icp(const PointCloud& origin, const Index& tree, const PointClou
     }
   }
   r.inlier_rmse_m = pairs.empty() ? 0.0 : std::sqrt(sse / double(pairs.size()));
-  const double constraint = origin.has_normals() ? constraint_eigenvalue(origin, cand, pairs, T) : 1.0;
+  int degenerate = 0;
+  if (origin.has_normals() && !pairs.empty()) {
+    const Eigen::Matrix<double, 6, 1> ev = constraint_eigenvalues(origin, cand, pairs, T);
+    for (int i = 0; i < 6; ++i) degenerate += ev(i) < s.min_constraint_eigenvalue ? 1 : 0;
+  }
+  r.degenerate_dof = degenerate;
   const double overlap = double(pairs.size()) / double(cand.size());
   if (int(pairs.size()) < min_pairs)
     r.failure = "too few correspondences";
   else if (overlap < s.min_overlap_fraction)
     r.failure = "too little overlap";
-  else if (constraint < s.min_constraint_eigenvalue)
+  else if (degenerate > s.max_degenerate_dof)
     r.failure = "degenerate geometry";
   else if (s.require_convergence && !converged)
     r.failure = "did not converge";

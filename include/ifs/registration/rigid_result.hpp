@@ -20,6 +20,12 @@ struct RigidResult {
   int iterations = 0;
   std::vector<int> inlier_indices;
   const char* failure = "";  ///< why the result is invalid ("" when valid)
+  /// Directions of the motion the registration could not observe (degenerate geometry) and left
+  /// at its initial estimate (see IcpSettings::max_degenerate_dof); 0 when all six were observed.
+  int degenerate_dof = 0;
+  /// The feature matches came from guided matching around a motion prediction (the unguided
+  /// matches gave too few inliers); the pose is still the registration's own.
+  bool guided = false;
   const char* method = "";  ///< the estimator path that produced it ("ransac", "icp", "ransac+icp", ...)
 };
 
