@@ -18,3 +18,6 @@ run consecutive --selector consecutive
 run ifs-stride4-gait --stride 4 --gait-blur
 run consecutive-stride4-gait --stride 4 --gait-blur --selector consecutive
 run sharpness-stride4-gait --stride 4 --gait-blur --selector sharpness
+run ifs-stride6-gait --stride 6 --gait-blur
+run consecutive-stride6-gait --stride 6 --gait-blur --selector consecutive
+run paper-stride6-gait --stride 6 --gait-blur --preset paper

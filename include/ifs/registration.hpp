@@ -6,6 +6,7 @@
 
 #include <ifs/registration/brute_force_matcher.hpp>
 #include <ifs/registration/dense.hpp>
+#include <ifs/registration/guided_matching.hpp>
 #include <ifs/registration/icp.hpp>
 #include <ifs/registration/icp_settings.hpp>
 #include <ifs/registration/icp_solver.hpp>

@@ -24,7 +24,7 @@ struct ConvertArgs {
   std::string input;
   std::string output;
   SourceOptions source;
-  int jpeg_quality = 95;
+  int jpeg_quality = OniWriteOptions{}.jpeg_quality;
   bool raw_depth = false;
 };
 

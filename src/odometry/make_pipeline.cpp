@@ -24,9 +24,17 @@ struct RuntimeExtractor {
   std::shared_ptr<const FeatureExtractor> features;
   std::function<std::shared_ptr<const PreparedCloud>(const Frame&)> make_cloud;
   bool keep_frame = false;
+  bool lazy_cloud = false;  // made on first use: the frame's pixels stay with it until then
   FrameData extract(const Frame& f) const {
     FrameData out(features->extract(f));
-    if (make_cloud && !f.depth.empty()) out.cloud = make_cloud(f);
+    if (make_cloud && !f.depth.empty()) {
+      if (lazy_cloud && f.owning()) {  // (a non-owning frame's pixels may be gone later)
+        out.lazy_cloud = std::make_shared<FrameData::LazyCloud>();
+        out.lazy_cloud->make = [make = make_cloud, frame = f] { return make(frame); };
+      } else {
+        out.cloud = make_cloud(f);
+      }
+    }
     if (keep_frame) out.frame = std::make_shared<const Frame>(f);
     return out;
   }
@@ -72,7 +80,8 @@ RuntimePipeline make_pipeline(const PipelineConfig& c) {
   FeatureSettings fs = c.feature_settings();
   fs.type = parse_feature_type(c.features);
   EstimatorParts parts = estimator.make(c);
-  RuntimeExtractor ex{std::make_shared<const FeatureExtractor>(fs), parts.make_cloud, c.correspondence == "klt"};
+  RuntimeExtractor ex{std::make_shared<const FeatureExtractor>(fs), parts.make_cloud, c.correspondence == "klt",
+                      parts.lazy_cloud};
   AnyWindowMatcher matcher = make_matcher(c);
   return RuntimePipeline(PushOnly{}, AnyFeatureStore(WindowFeatureStore<RuntimeExtractor>(std::move(ex))),
                          std::move(matcher), selector.make(c), std::move(parts.estimator), c.pipeline_settings());

@@ -49,6 +49,7 @@ EstimatorParts auto_parts(const PipelineConfig& c) {
   EstimatorParts parts;
   parts.estimator = AnyRigidEstimator(std::move(e));
   parts.make_cloud = [d](const Frame& f) { return std::make_shared<const PreparedCloud>(d.make_cloud(f)); };
+  parts.lazy_cloud = true;  // clouds only for weak keyframe steps and dense fallbacks
   return parts;
 }
 

@@ -82,20 +82,25 @@ TEST(SynthCli, BadArguments) {
   EXPECT_EQ(long(hj["frames"]), 5);
 }
 
-// The plain stretch's walls are low in contrast: ORB at OpenCV's FAST threshold (20 gray levels)
-// finds a few dozen keypoints per frame there, at 7 (what `ifs demo` uses on the hallway) about
-// ten times more. Measured (this trial, seed 3): median 58 against 772 keypoints per frame.
-TEST(SynthCli, PlainWallsNeedALowerFastThreshold) {
+// The plain stretch's walls are low in contrast: OpenCV's ORB at its FAST threshold (20 gray
+// levels) finds a few dozen keypoints per frame there, at 7 about ten times more (measured, this
+// trial, seed 3: median 58 against 772). The default grid detector, which retries FAST at 7 only
+// in the cells where 20 finds nothing, needs no option for it.
+TEST(SynthCli, PlainWallsNeedALowerFastThresholdOrTheGridDetector) {
   const fs::path data = scratch("synth-plain");
   ASSERT_EQ(run_ifs("synth hallway --trial medium1 --length 4 --featureless-start 0 --featureless-length 10 --seed 3 "
                     "--quiet --out " + q(data), 180).exit_code, 0);
   std::vector<int> median;
-  for (int threshold : {20, 7}) {
-    const fs::path out = scratch("synth-plain-run-" + std::to_string(threshold));
-    const CliResult r = run_ifs("run " + q(data) + " --no-map --quiet --orb-fast-threshold " +
-                                std::to_string(threshold) + " --out " + q(out), 180);
+  const std::pair<const char*, int> runs[] = {{"opencv", 20}, {"opencv", 7}, {"grid", 20}};
+  for (const auto& [detector, threshold] : runs) {
+    const fs::path out = scratch(std::string("synth-plain-run-") + detector + std::to_string(threshold));
+    const CliResult r = run_ifs("run " + q(data) + " --no-map --quiet --orb-detector " + detector +
+                                " --orb-fast-min-threshold 7 --orb-fast-threshold " + std::to_string(threshold) +
+                                " --out " + q(out), 180);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(int(nlohmann::json::parse(slurp(out / "run.json"))["parameters"]["orb_fast_threshold"]), threshold);
+    const auto params = nlohmann::json::parse(slurp(out / "run.json"))["parameters"];
+    EXPECT_EQ(int(params["orb_fast_threshold"]), threshold);
+    EXPECT_EQ(params["orb_detector"], detector);
     std::ifstream csv(out / "frames.csv");
     std::string line;
     std::getline(csv, line);
@@ -113,6 +118,7 @@ TEST(SynthCli, PlainWallsNeedALowerFastThreshold) {
   }
   EXPECT_LT(median[0], 150);
   EXPECT_GT(median[1], 5 * median[0]);
+  EXPECT_GT(median[2], 5 * median[0]);  // the default detector at its default thresholds
 }
 
 }  // namespace

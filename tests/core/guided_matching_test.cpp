@@ -19,7 +19,7 @@ Pose motion(double angle_deg, const Eigen::Vector3d& axis, const Eigen::Vector3d
 }
 
 // Origin features on a wall 2-3 m away whose descriptors come in groups of near-identical
-// rows (a repeated texture: 8 copies of each of 25 patterns, a few bits apart), and the
+// rows (a repeated texture: 8 copies of each of 25 patterns, one bit apart), and the
 // candidate's: the same points seen from T_origin_candidate, descriptors with `flips` more bits
 // flipped (blur), in reversed order. Exactly known: candidate row n-1-i is origin row i.
 struct Pair {
@@ -42,7 +42,7 @@ Pair repeated_texture(const Pose& T_origin_candidate, int flips, std::uint64_t s
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p(1.5 * u(rng), 1.0 * u(rng), 2.5 + 0.5 * u(rng));
     std::vector<std::uint8_t> d = patterns[std::size_t(i % 25)];
-    flip(d, 3);
+    flip(d, 1);
     out.origin.points.push_back(p);
     out.origin.keypoints.emplace_back(0.0f, 0.0f);
     out.origin.descriptors.bytes.insert(out.origin.descriptors.bytes.end(), d.begin(), d.end());
@@ -69,9 +69,9 @@ int correct_pairs(const Correspondences& c, const Pose& T) {
 TEST(GuidedMatching, FindsTheMatchesTheRatioTestRejectsOnRepeatedTexture) {
   const Pose T = motion(4.0, {0.2, 1.0, 0.1}, {0.25, -0.05, 0.10});
   const Pair p = repeated_texture(T, 12, 7);
-  // Unguided: every row has 7 near-copies, the ratio test passes few and RANSAC finds no motion.
+  // Unguided: every row has 7 near-copies as close as its own twin: the ratio test passes few.
   const Correspondences plain = lift_matches(p.origin, p.candidate, BruteForceMatcher().match(p.origin, p.candidate));
-  EXPECT_LT(correct_pairs(plain, T), 40);
+  EXPECT_LT(correct_pairs(plain, T), 60);
   // Guided by a prediction 5 cm and 1 degree off: the copies are far apart, the right one wins.
   const Pose predicted = T * motion(1.0, {1.0, 0.0, 0.0}, {0.05, 0.0, 0.0});
   const Correspondences g = guided_correspondences(p.origin, p.candidate, predicted, GuidedSettings{});

@@ -16,6 +16,8 @@
 #include <ifs/pipeline/pipeline.hpp>
 #include <ifs/pipeline/selectors.hpp>
 #include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/registration/dense.hpp>
+#include <ifs/registration/icp.hpp>
 
 #include "test_data.hpp"
 
@@ -37,7 +39,7 @@ TEST(MakePipeline, BadNamesAreRejectedWithTheRegistryNames) {
   EXPECT_EQ(error_of(c), "--selector 'best': expected ifs, consecutive, stride, manual or sharpness");
   c = {};
   c.estimator = "ndt";
-  EXPECT_EQ(error_of(c), "--estimator 'ndt': expected ransac, icp, plane-icp, gicp or hybrid");
+  EXPECT_EQ(error_of(c), "--estimator 'ndt': expected auto, ransac, icp, plane-icp, gicp or hybrid");
   c = {};
   c.estimator = "hybrid";
   c.dense = "ndt";
@@ -55,7 +57,7 @@ TEST(MakePipeline, BadNamesAreRejectedWithTheRegistryNames) {
 
 TEST(MakePipeline, RegistriesNameEveryBuiltIn) {
   EXPECT_EQ(registry_names(selector_registry()), "ifs, consecutive, stride, manual or sharpness");
-  EXPECT_EQ(registry_names(estimator_registry()), "ransac, icp, plane-icp, gicp or hybrid");
+  EXPECT_EQ(registry_names(estimator_registry()), "auto, ransac, icp, plane-icp, gicp or hybrid");
 }
 
 TEST(MakePipeline, TheManualListKeepsItsNoBacktrackingThroughTheRuntimeSeam) {
@@ -77,8 +79,10 @@ TEST(MakePipeline, ConfigJsonHasEveryOptionByName) {
   EXPECT_EQ(j.at("window"), 30);
   EXPECT_EQ(j.at("last"), 99);
   EXPECT_TRUE(j.at("gait_blur").is_null());
-  EXPECT_EQ(j.at("estimator"), "ransac");
+  EXPECT_EQ(j.at("estimator"), "auto");
   EXPECT_EQ(j.at("verify"), true);
+  EXPECT_EQ(j.at("guided"), true);
+  EXPECT_EQ(j.at("dense_fallback"), true);
 }
 
 // The run-time composition is the typed one: the same keyframes and poses, bit for bit.
@@ -101,8 +105,17 @@ TEST(RunOdometry, DefaultsEqualTheTypedPipelineOnRealFrames) {
   EXPECT_EQ(progress_calls, 90u);
   ASSERT_GE(run.trajectory.size(), 3u);
 
-  Pipeline<PushOnly, WindowFeatureStore<FeatureExtractor>, BruteForceMatcher, IfsSelector> typed(
-      {}, WindowFeatureStore<FeatureExtractor>(FeatureExtractor{}), {}, {}, {}, c.pipeline_settings());
+  // The default estimator, `auto`, typed: RANSAC for the selector, point-to-plane ICP (two
+  // unobserved directions allowed) for weak keyframe steps and the dense fallback. The typed
+  // store makes every cloud at extraction, make_pipeline's on first use: the same clouds.
+  IcpPointToPlane icp;
+  icp.settings.max_degenerate_dof = 2;
+  icp.settings.min_constraint_eigenvalue = c.degenerate_eigenvalue;
+  using Store = WindowFeatureStore<WithDenseCloud<FeatureExtractor, IcpPointToPlane>>;
+  DenseEstimator<IcpPointToPlane> estimator(icp, RansacSvdEstimator(c.ransac_settings()), DenseMode::kFeaturesFirst);
+  estimator.gate.refine_below_inliers = c.refine_below_inliers;
+  Pipeline<PushOnly, Store, BruteForceMatcher, IfsSelector, DenseEstimator<IcpPointToPlane>> typed(
+      {}, Store({FeatureExtractor{}, icp, false}), {}, {}, estimator, c.pipeline_settings());
   auto src2 = open_input(input, c.source);
   Trajectory t;
   auto take = [&](const StepOutput& o) {

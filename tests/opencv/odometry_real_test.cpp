@@ -95,7 +95,10 @@ TEST(OdometryReal, IfsBeatsConsecutiveAtStride4WithGaitBlur) {
   EXPECT_GE(double(ifs.longest_segment_frames), 0.95 * double(ifs.frames));
   // ...and an ATE at least 30% lower than registering every frame to the previous one.
   EXPECT_LE(ifs.ate_rmse_m, 0.7 * cons.ate_rmse_m) << "ifs " << ifs.ate_rmse_m << " consecutive " << cons.ate_rmse_m;
-  EXPECT_GT(cons.breaks, ifs.breaks);
+  // With OpenCV's ORB and no guided matching, consecutive broke 49 times here; with the grid
+  // detector and guided matching (the defaults) it keeps track too, and IFS must not break more.
+  EXPECT_GE(cons.breaks, ifs.breaks);
+  EXPECT_EQ(ifs.breaks, 0u);
 }
 
 }  // namespace

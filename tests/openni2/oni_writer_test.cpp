@@ -90,7 +90,7 @@ TEST(OniWriter, SevenScenesRoundTripThroughOpenNI2) {
     ASSERT_EQ(p.depth[i].bytes.size(), std::size_t(640 * 480 * 2));
     EXPECT_EQ(0, std::memcmp(p.depth[i].bytes.data(), depth.data, p.depth[i].bytes.size())) << "depth frame " << i;
 
-    // Color: JPEG again (quality 95). Tolerance: mean absolute difference < 3 gray levels and
+    // Color: JPEG again (quality 100, the default). Tolerance: mean absolute difference < 3 gray levels and
     // PSNR > 30 dB against the decoded source JPEG, per frame.
     ASSERT_EQ(p.color[i].bytes.size(), std::size_t(640 * 480 * 3));
     const auto [mad, psnr] = compare_8bit(p.color[i].bytes.data(), rgb.data, p.color[i].bytes.size());

@@ -25,6 +25,9 @@ struct SelectorEntry {
 struct EstimatorParts {
   AnyRigidEstimator estimator;
   std::function<std::shared_ptr<const PreparedCloud>(const Frame&)> make_cloud;
+  /// Make each frame's cloud on first use instead of at extraction (estimators that need clouds
+  /// for few frames: `auto`); the frame's pixels are kept until its features are released.
+  bool lazy_cloud = false;
 };
 
 /// An estimator make_pipeline can build: `--estimator NAME`.

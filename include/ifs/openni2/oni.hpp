@@ -49,7 +49,9 @@ std::unique_ptr<FrameSource> open_oni(const std::string& path, const OniOptions&
 
 struct OniWriteOptions {
   bool compress_depth = true;   ///< OpenNI's lossless 16zT codec, else uncompressed
-  int jpeg_quality = 95;        ///< color as JPEG (1-100); 0 writes uncompressed RGB888
+  /// Color as JPEG (1-100); 0 writes uncompressed RGB888. 100 by default: re-encoding 7-Scenes'
+  /// JPEG frames at 95 moved its ATE (first 300 frames) from 0.028 m to 0.039 m, at 100 0.025 m.
+  int jpeg_quality = 100;
   bool sidecar = true;          ///< write PATH.json (intrinsics, color registration) beside it
 };
 

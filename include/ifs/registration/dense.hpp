@@ -6,7 +6,9 @@
 // RANSAC estimate refined by ICP, ICP alone when the visual step has too few inliers).
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string_view>
 #include <utility>
 
@@ -20,10 +22,27 @@ namespace ifs {
 /// What dense estimators and image-based matchers need of a frame besides its features: a
 /// FeatureStore's features type (the store keeps it while the window passes the frame).
 struct FrameData : FrameFeatures {
+  /// A cloud made on first use (then kept): for estimators that need one for few frames.
+  struct LazyCloud {
+    std::function<std::shared_ptr<const PreparedCloud>()> make;
+    std::once_flag once;
+    std::shared_ptr<const PreparedCloud> cloud;
+  };
   FrameData() = default;
   explicit FrameData(FrameFeatures f) : FrameFeatures(std::move(f)) {}
   std::shared_ptr<const PreparedCloud> cloud;  ///< for ICP / point-to-plane / GICP; null when unused or no depth
+  std::shared_ptr<LazyCloud> lazy_cloud;       ///< when `cloud` is null: made by prepared_cloud() on first use
   std::shared_ptr<const Frame> frame;          ///< the frame itself, for matchers that track in the images (KLT)
+
+  /// `cloud`, else the lazy one (made now on first use; safe to call from several threads);
+  /// null when the frame has neither.
+  const PreparedCloud* prepared_cloud() const {
+    if (cloud) return cloud.get();
+    if (!lazy_cloud || !lazy_cloud->make) return nullptr;
+    LazyCloud& l = *lazy_cloud;
+    std::call_once(l.once, [&l] { l.cloud = l.make(); });
+    return l.cloud.get();
+  }
 };
 
 /// Extractor wrapper: `inner`'s features plus the frame's cloud for `Dense` (IcpPointToPoint,
@@ -92,8 +111,8 @@ class DenseEstimator {
 
   RigidResult estimate(const Correspondences& c, const FrameData& origin, const FrameData& candidate) const {
     if (mode == DenseMode::kFeaturesFirst) return visual.estimate(c);
-    const PreparedCloud* o = origin.cloud.get();
-    const PreparedCloud* k = candidate.cloud.get();
+    const PreparedCloud* o = origin.prepared_cloud();
+    const PreparedCloud* k = candidate.prepared_cloud();
     if (mode == DenseMode::kHybrid) {
       RigidResult v = visual.estimate(c);
       if (v.valid && o && k) {
@@ -121,10 +140,13 @@ class DenseEstimator {
   /// does not observe keep RANSAC's motion when the dense settings allow degenerate ones);
   /// otherwise, and in the other modes, `r` unchanged.
   RigidResult refine(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
-    if (mode != DenseMode::kFeaturesFirst || !r.valid || !origin.cloud || !candidate.cloud) return r;
+    if (mode != DenseMode::kFeaturesFirst || !r.valid) return r;
     if (r.inliers >= gate.refine_below_inliers) return r;  // well conditioned: the features' own
     if (std::string_view(r.method) != "ransac") return r;  // a dense result already
-    RigidResult refined = dense.register_prepared(*origin.cloud, candidate.cloud->cloud(), r.T_origin_candidate);
+    const PreparedCloud* o = origin.prepared_cloud();
+    const PreparedCloud* k = o ? candidate.prepared_cloud() : nullptr;
+    if (!o || !k) return r;
+    RigidResult refined = dense.register_prepared(*o, k->cloud(), r.T_origin_candidate);
     if (!refined.valid) return r;
     const PoseDifference d = pose_difference(r.T_origin_candidate, refined.T_origin_candidate);
     if (d.translation_m > gate.max_translation_m || d.rotation_deg > gate.max_rotation_deg) return r;
@@ -138,12 +160,14 @@ class DenseEstimator {
   /// Dense registration from `initial` (the pipeline's motion prediction): method "icp", or
   /// "icp+prediction" where degenerate directions kept the prediction.
   RigidResult estimate_dense(const FrameData& origin, const FrameData& candidate, const Pose& initial) const {
-    if (!origin.cloud || !candidate.cloud) {
+    const PreparedCloud* o = origin.prepared_cloud();
+    const PreparedCloud* k = o ? candidate.prepared_cloud() : nullptr;
+    if (!o || !k) {
       RigidResult r;
       r.failure = "no point cloud (no depth)";
       return r;
     }
-    RigidResult d = dense.register_prepared(*origin.cloud, candidate.cloud->cloud(), initial);
+    RigidResult d = dense.register_prepared(*o, k->cloud(), initial);
     d.method = d.degenerate_dof > 0 ? "icp+prediction" : "icp";
     return d;
   }
