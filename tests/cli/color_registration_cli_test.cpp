@@ -2,7 +2,6 @@
 // Copyright (c) 2026 The ifs authors
 // `ifs info` shows the depth and color intrinsics and how color registration was decided;
 // `ifs convert` keeps them (the .oni.json sidecar); a malformed sidecar is an error naming it.
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -20,18 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 
 bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
-
-fs::path process_dir() {
-  const fs::path p = fs::temp_directory_path() / ("ifs-colreg-cli-" + std::to_string(::getpid()));
-  fs::create_directories(p);
-  return p;
-}
-struct Cleanup {
-  ~Cleanup() {
-    std::error_code ec;
-    fs::remove_all(fs::temp_directory_path() / ("ifs-colreg-cli-" + std::to_string(::getpid())), ec);
-  }
-} cleanup_at_exit;
 
 TEST(ColorRegistrationCli, InfoPrintsBothIntrinsicsAndTheDecision) {
   const CliResult r = run_ifs("info --last 0 " + q(data("7scenes-seq")), 120);
@@ -65,7 +52,7 @@ TEST(ColorRegistrationCli, InfoJsonAndTheOption) {
 }
 
 TEST(ColorRegistrationCli, ConvertKeepsThemAndABadSidecarIsAnError) {
-  const std::string oni = (process_dir() / "7s.oni").string();
+  const std::string oni = (scratch("colreg-convert") / "7s.oni").string();
   CliResult r = run_ifs("convert --last 4 " + q(data("7scenes-seq")) + " " + q(oni), 120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(fs::exists(oni + ".json"));
