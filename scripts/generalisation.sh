@@ -11,8 +11,8 @@
 # scripts/hallway_set.sh; the confirm trials were never run while a default was chosen):
 #   tune     7scenes-seq frames 0-499 (stride 1, and stride 6 with gait blur);
 #            hallway trials of split "tune"
-#   confirm  7scenes-seq frames 500-999 (the same two ways); hallway trials of split "confirm"
-#            (other seeds, and the plain / dim / sparse / noisy variants)
+#   confirm  7scenes-seq frames 500-999 (the same two ways); hallway trials of splits "confirm"
+#            and "holdout" (other seeds, and the plain / dim / sparse / noisy variants)
 # Methods: the defaults; `--preset paper` (the defaults before this change); each changed
 # default reverted alone; the consecutive selector (the ATE the defaults must beat).
 # Output: OUT/protocol.md (one table per part and input kind), and the `ifs compare` folders.
@@ -38,6 +38,7 @@ cat > "$OUT/plan.json" <<'EOF'
   {"name": "ransac only", "args": ["--estimator", "ransac"]},
   {"name": "no guided", "args": ["--no-guided"]},
   {"name": "no dense fallback", "args": ["--no-dense-fallback"]},
+  {"name": "no sigma gate", "args": ["--max-sigma", "0"]},
   {"name": "consecutive", "args": ["--selector", "consecutive"]}
 ]}
 EOF
@@ -48,7 +49,7 @@ p['methods'] = [m for m in p['methods'] if m['name'] != 'consecutive']
 json.dump(p, open('$OUT/plan-hallway.json', 'w'))"
 
 if [[ " ${KINDS:-7scenes hallway} " == *" hallway "* && -z ${NO_RENDER:-} ]]; then  # NO_RENDER=1: use what is rendered
-  for split in tune confirm; do
+  for split in tune confirm holdout; do
     IFS_BIN="$IFS_BIN" bash scripts/hallway_set.sh "$split" "$HSET" --threads 2
   done
 fi
@@ -85,7 +86,10 @@ for part in "tune:--last 499" "confirm:--first 500"; do
     wait_slot; run_compare "$split-7scenes-stride6-gait" "$SEQ" $range --stride 6 --gait-blur & pids+=($!)
   fi
   if [[ " $KINDS " == *" hallway "* ]]; then
-    mapfile -t halls < <(hallways_of "$split")
+    halls=()
+    for hs in $split $([[ $split == confirm ]] && echo holdout); do  # both held-out splits confirm
+      mapfile -t -O "${#halls[@]}" halls < <(hallways_of "$hs")
+    done
     for h in "${halls[@]}"; do
       [[ -f $h/rgb.txt ]] || { echo "$h: not rendered (yet), skipped"; continue; }
       wait_slot; run_compare "$split-hallway/$(basename "$h")" "$h" --plan "$OUT/plan-hallway.json" & pids+=($!)

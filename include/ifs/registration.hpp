@@ -15,3 +15,4 @@
 #include <ifs/registration/ransac.hpp>
 #include <ifs/registration/rigid.hpp>
 #include <ifs/registration/rigid_result.hpp>
+#include <ifs/registration/uncertainty.hpp>

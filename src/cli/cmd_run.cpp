@@ -172,6 +172,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--depth-weighted", a->config.depth_weighted, "Weight the least-squares refit by Kinect depth noise (z^2)");
   cmd->add_option("--robust-scale", a->config.robust_scale_m, "Cauchy scale [m] of a reweighted refit on the inliers (0: off)")
       ->capture_default_str();
+  cmd->add_option("--max-sigma", a->config.max_sigma_m,
+                  "RANSAC results whose inliers fix the candidate's position worse than this one-sigma bound [m] "
+                  "under the depth-noise model are invalid (inliers along a line, or few and far; 0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--selector-stride", a->config.selector_stride, "k of --selector stride")->capture_default_str();
   cmd->add_flag_callback("--no-verify", [a] { a->config.verify.enabled = false; },
                "IFS without its verification (the paper's rule alone). By default IFS takes a candidate beyond the window's best-supported frame only when a witness "

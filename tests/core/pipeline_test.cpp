@@ -13,6 +13,7 @@
 
 #include <ifs/eval/alignment.hpp>
 #include <ifs/registration/brute_force_matcher.hpp>
+#include <ifs/registration/ransac.hpp>
 #include <ifs/pipeline/feature_store.hpp>
 #include <ifs/pipeline/pipeline.hpp>
 #include <ifs/pipeline/selectors.hpp>
@@ -61,6 +62,8 @@ struct SyntheticExtractor {
   const SyntheticWorld* world = nullptr;
   FrameFeatures extract(const Frame& f) const {
     FrameFeatures out;
+    out.frame_index = f.index;
+    out.timestamp_s = f.timestamp_s;
     out.descriptors.kind = Descriptors::Kind::kBinary;
     out.descriptors.cols = 32;
     const Pose T_cw = world->truth[f.index].T_world_camera.inverse();
@@ -255,6 +258,74 @@ TEST(Pipeline, FramesWithoutFeaturesNeverStartOrClaimATrajectory) {
     EXPECT_FALSE(f.selected);
     EXPECT_EQ(f.segment, -1);
   }
+}
+
+// Descriptor matching that finds nothing from frame `blind_from` on (a featureless stretch).
+struct BlindAfterMatcher {
+  std::size_t blind_from = 0;
+  BruteForceMatcher inner;
+  std::vector<Match> match(const FrameFeatures& origin, const FrameFeatures& candidate) const {
+    if (origin.frame_index >= blind_from || candidate.frame_index >= blind_from) return {};
+    return inner.match(origin, candidate);
+  }
+};
+
+// RANSAC on features, and a "dense" registration that observes nothing along one direction:
+// it returns the prediction it was given, as ICP in a plain corridor keeps it along the axis.
+struct DeadReckoningDense {
+  RansacSvdEstimator visual;
+  RigidResult estimate(const Correspondences& c) const { return visual.estimate(c); }
+  bool dense_available() const { return true; }
+  RigidResult estimate_dense(const FrameFeatures&, const FrameFeatures&, const Pose& initial) const {
+    RigidResult r;
+    r.T_origin_candidate = initial;
+    r.valid = true;
+    r.inliers = r.correspondences = 100;
+    r.degenerate_dof = 1;
+    r.method = "icp+prediction";
+    return r;
+  }
+};
+
+StepOutput run_blind(const SyntheticWorld& w, std::size_t blind_from) {
+  Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BlindAfterMatcher, IfsSelector, DeadReckoningDense> p;
+  p.store.extractor.world = &w;
+  p.matcher.blind_from = blind_from;
+  p.settings.guided.enabled = false;  // guided matching searches descriptors itself, past the blind matcher
+  StepOutput all;
+  for (std::size_t k = 0; k < w.truth.size(); ++k) all.append(p.push(bare_frame(k, w.truth[k].timestamp_s)));
+  all.append(p.finish());
+  return all;
+}
+
+TEST(Pipeline, DenseFallbackKeepsTheKnownMotionAlongUnobservedDirections) {
+  // Features up to frame 45, then none: the dense fallback carries the segment on, its
+  // unobserved direction at the constant velocity of the last feature step.
+  const SyntheticWorld w(120, 0);
+  const StepOutput o = run_blind(w, 45);
+  ASSERT_GE(o.keyframes.size(), 3u);
+  EXPECT_TRUE(o.breaks.empty());
+  bool dense = false;
+  for (const auto& k : o.keyframes) {
+    EXPECT_EQ(k.segment, 0);
+    if (k.frame.index > 45) {
+      dense = true;
+      EXPECT_STREQ(k.registration.method, "icp+prediction");
+      // the camera moves 3 cm a frame along the corridor: dead reckoning keeps moving
+      EXPECT_GT(k.T_world_camera.translation().norm(), 0.03 * 40);
+    }
+  }
+  EXPECT_TRUE(dense);
+}
+
+TEST(Pipeline, DenseFallbackWithoutAKnownMotionClaimsNothing) {
+  // No feature registration ever: no velocity to keep along the unobserved direction, so the
+  // degenerate dense results are refused and no segment starts (zero motion along a corridor's
+  // axis would be a guess reported as a trajectory).
+  const SyntheticWorld w(60, 0);
+  const StepOutput o = run_blind(w, 0);
+  EXPECT_TRUE(o.keyframes.empty());
+  for (const auto& f : o.frames) EXPECT_FALSE(f.selected);
 }
 
 TEST(Pipeline, IsDeterministic) {

@@ -55,6 +55,13 @@ inline Pose scale_motion(const Pose& T, double s) {
   return out;
 }
 
+/// The cross-product matrix [v]x: skew(v) * w == v.cross(w).
+inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
 /// Projects a near-rotation matrix onto SO(3) (nearest in Frobenius norm).
 inline Eigen::Matrix3d orthonormalize(const Eigen::Matrix3d& M) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);

@@ -71,6 +71,10 @@ struct PipelineConfig {
   int min_inliers = RansacSettings{}.min_inliers;
   bool depth_weighted = RansacSettings{}.depth_weighted_refit;
   double robust_scale_m = RansacSettings{}.robust_scale_m;
+  /// RANSAC results whose inliers determine the candidate's position worse than this one-sigma
+  /// bound [m] are invalid (RansacSettings::max_translation_sigma_m; 0: off). 0.05 was chosen
+  /// on the tune hallways (0.03-0.08 tried) and left 7-Scenes unchanged; see README.
+  double max_sigma_m = 0.05;
   // Outputs.
   bool map = true;        ///< fuse the keyframes into a voxel map
   double voxel_m = 0.02;  ///< its voxel size
@@ -96,6 +100,7 @@ struct PipelineConfig {
     rs.min_inliers = min_inliers;
     rs.depth_weighted_refit = depth_weighted;
     rs.robust_scale_m = robust_scale_m;
+    rs.max_translation_sigma_m = max_sigma_m;
     return rs;
   }
   /// The matcher's settings.
@@ -122,7 +127,7 @@ struct PipelineConfig {
 ///   "default"  the library's defaults (PipelineConfig{}).
 ///   "paper"    the configuration the papers' rows were measured with before the robust defaults
 ///              (ifs 0.1): OpenCV's ORB detector, RANSAC alone (no dense refinement or fallback),
-///              no guided matching. Plans that reproduce the papers' tables name it, so their
+///              no guided matching, no check of how well the inliers determine the motion. Plans that reproduce the papers' tables name it, so their
 ///              rows do not move when the defaults change.
 /// Throws InvalidArgument naming the presets for any other name.
 inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
@@ -138,6 +143,7 @@ inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
     c.estimator = "ransac";
     c.guided.enabled = false;
     c.dense_fallback = false;
+    c.max_sigma_m = 0.0;
     return c;
   }
   throw InvalidArgument("--preset '" + name + "': expected default or paper");

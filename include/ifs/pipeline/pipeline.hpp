@@ -384,7 +384,8 @@ class Pipeline {
 
   // The dense fallback on the first n buffered frames (PipelineSettings::dense_fallback): each
   // registered densely to the origin from its prediction; the furthest valid one whose overlap
-  // is within 10% of the best. Recorded as a window with rule kDense (inliers: 0, the features
+  // is within 10% of the best. A result that left directions unobserved is valid only when the
+  // prediction knows a motion to keep along them (a constant velocity). Recorded as a window with rule kDense (inliers: 0, the features
   // gave none; the dense pairs are in the keyframe's registration).
   std::optional<std::size_t> dense_choice(std::size_t n, StepOutput& out) {
     const Reference ref = reference_of(*origin_);
@@ -399,6 +400,12 @@ class Pipeline {
       const Pose predicted = predict(ref.frame_index, cand.frame.index);
       RigidResult r = estimator.estimate_dense(*ref.features, *cand.features, predicted);
       ++times_.registrations;
+      if (r.valid && r.degenerate_dof > 0 && !velocity_) {
+        // The unobserved directions would keep a prediction that knows no motion (a segment's
+        // start): zero motion along a corridor's axis is a guess, not a registration.
+        r.valid = false;
+        r.failure = "degenerate geometry and no motion known";
+      }
       rec.frame_indices.push_back(cand.frame.index);
       rec.inliers.push_back(0);
       rec.valid.push_back(r.valid);

@@ -86,11 +86,7 @@ std::vector<IcpPair> icp_pairs(const PointCloud& origin, const Index& tree, cons
   return pairs;
 }
 
-inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
+using ifs::skew;
 
 /// exp of a small twist (rotation vector omega, translation t) applied on the left of T.
 inline Pose apply_twist(const Eigen::Matrix<double, 6, 1>& x, const Pose& T) {

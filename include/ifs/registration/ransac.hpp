@@ -19,6 +19,7 @@
 #include <ifs/core/error.hpp>
 #include <ifs/registration/rigid.hpp>
 #include <ifs/registration/rigid_result.hpp>
+#include <ifs/registration/uncertainty.hpp>
 
 namespace ifs {
 
@@ -41,6 +42,11 @@ struct RansacSettings {
   /// one the threshold defines, but residuals near the threshold pull less. 0 turns it off.
   double robust_scale_m = 0.0;
   int robust_rounds = 5;
+  /// The result is invalid when its inliers determine the candidate's position worse than this
+  /// (the largest one-sigma of registration_sigma under `noise`, in metres): inliers along a
+  /// line or in one small far patch. 0: no such check (the papers' RANSAC).
+  double max_translation_sigma_m = 0.0;
+  DepthNoiseModel noise;
   std::uint64_t seed = 0x1f5eedULL;  ///< each estimate() starts from this seed: same input, same output
 };
 
@@ -135,7 +141,16 @@ class RansacSvdEstimator {
     r.inlier_rmse_m = inl.empty() ? 0.0 : std::sqrt(sse / double(inl.size()));
     r.inlier_indices = std::move(inl);
     r.valid = r.inliers >= settings.min_inliers;
-    if (!r.valid) r.failure = "too few inliers";
+    if (!r.valid) {
+      r.failure = "too few inliers";
+      return r;
+    }
+    r.information = rigid_fit_information(c, r.inlier_indices, T, settings.noise);
+    r.sigma = registration_sigma(r.information, T);
+    if (settings.max_translation_sigma_m > 0.0 && !(r.sigma.translation_m <= settings.max_translation_sigma_m)) {
+      r.valid = false;
+      r.failure = "inliers constrain the motion poorly (collinear or far)";
+    }
     return r;
   }
 
