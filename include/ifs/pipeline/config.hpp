@@ -60,8 +60,11 @@ struct PipelineConfig {
   std::string estimator = "auto";
   std::string dense = "gicp";  ///< the hybrid's refinement: icp | plane-icp | gicp
   int dense_points = CloudSettings{}.max_points;
-  /// `auto`: information-matrix eigenvalue (per pair) below which a direction counts as unobserved.
-  double degenerate_eigenvalue = 0.005;
+  /// `auto`: information-matrix eigenvalue (per pair) below which a direction counts as
+  /// unobserved. 0.02, not 0.005: the normals of depth 3 m away are noisy enough to give a
+  /// plain corridor's axis an eigenvalue of 0.005-0.02, and point-to-plane ICP then slid a
+  /// 2 m step to zero along it (tune hallways; see README).
+  double degenerate_eigenvalue = 0.02;
   /// `auto`: keyframe steps with fewer RANSAC inliers than this are refined by ICP (0: none).
   int refine_below_inliers = RefineGate{}.refine_below_inliers;
   GuidedSettings guided;                               ///< motion-aware matching
