@@ -3,8 +3,6 @@
 // The .oni.json sidecar: write_oni keeps the exact depth intrinsics and the color registration
 // of its source, open_oni reads them back (OpenNI2 still plays the .oni), a malformed sidecar is
 // an error naming it, the option wins.
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -25,17 +23,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The test's own scratch folder (test::scratch, emptied when the test first asks for it): ctest
+// runs each test in its own process, so a folder per test name never races another.
 fs::path process_dir() {
-  const fs::path p = fs::temp_directory_path() / ("ifs-oni-sidecar-" + std::to_string(::getpid()));
-  fs::create_directories(p);
+  static const fs::path p = test::scratch(std::string("oni_sidecar-") +
+                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
   return p;
 }
-struct Cleanup {
-  ~Cleanup() {
-    std::error_code ec;
-    fs::remove_all(fs::temp_directory_path() / ("ifs-oni-sidecar-" + std::to_string(::getpid())), ec);
-  }
-} cleanup_at_exit;
 
 /// The first 5 frames of 7-Scenes (the folder source: measured unregistered) as an .oni.
 std::string seven_scenes_oni(const std::string& name) {
