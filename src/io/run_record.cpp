@@ -34,7 +34,7 @@ namespace {
 
 constexpr const char* kTrajectoryHeader = "# ifs run: keyframe poses T_world_camera, selector ";
 constexpr const char* kKeyframesHeader =
-    "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame";
+    "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m";
 constexpr const char* kFramesHeader = "index,timestamp,inliers,valid,selected,sharpness,features,segment";
 constexpr const char* kWindowsHeader = "origin,threshold,chosen,rule,local_maxima,histogram,checks,backtrack";
 constexpr const char* kMatrixHeader = "from,to,inliers";
@@ -52,10 +52,15 @@ void write_file(const fs::path& file, const std::function<void(std::ostream&)>& 
 
 void write_keyframes(std::ostream& out, const std::vector<KeyframeRow>& rows) {
   out << kKeyframesHeader << '\n';
-  for (const auto& k : rows)
+  for (const auto& k : rows) {
     out << k.frame_index << ' ' << std::fixed << std::setprecision(6) << k.timestamp_s << ' ' << k.segment
         << ' ' << k.inliers << ' ' << k.rmse_m << ' ' << k.path << ' '
-        << (k.reference_frame_index ? std::to_string(*k.reference_frame_index) : "-") << '\n';
+        << (k.reference_frame_index ? std::to_string(*k.reference_frame_index) : "-") << ' ';
+    if (k.sigma_m)
+      out << std::setprecision(4) << *k.sigma_m << '\n';
+    else
+      out << "-\n";
+  }
 }
 
 void write_frames(std::ostream& out, std::vector<FrameRecord> frames) {
@@ -216,6 +221,7 @@ std::vector<KeyframeRow> read_keyframes(const fs::path& file) {
     k.rmse_m = r.real(4);
     k.path = r.text(5);
     if (r.text(6) != "-") k.reference_frame_index = r.index(6);
+    if (r.text(7) != "-") k.sigma_m = r.real(7);
     rows.push_back(std::move(k));
   }
   return rows;

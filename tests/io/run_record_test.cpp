@@ -56,9 +56,9 @@ RunRecord known_record() {
   r.trajectory.push_back(0.0, Pose::Identity());
   r.trajectory.push_back(0.125, pose(0.5, -0.25, 1.0, Eigen::Quaterniond(h, 0, 0, h)));
   r.trajectory.push_back(0.375, pose(1.0, 0.125, 2.0, Eigen::Quaterniond(0, 1, 0, 0)));
-  r.keyframes = {{0, 0.0, 0, 0, 0.0, "start", std::nullopt},
-                 {4, 0.125, 0, 30, 0.0125, "ransac", 0},
-                 {10, 0.375, 1, 0, 0.0, "start", std::nullopt}};
+  r.keyframes = {{0, 0.0, 0, 0, 0.0, "start", std::nullopt, std::nullopt},
+                 {4, 0.125, 0, 30, 0.0125, "ransac", 0, 0.025},
+                 {10, 0.375, 1, 0, 0.0, "start", std::nullopt, std::nullopt}};
   // Out of order: frames.csv is sorted by frame index.
   r.frames = {{2, 0.0625, 40, true, false, 12.5, 300, 0},
               {0, 0.0, -1, false, true, 101.25, 500, 0},
@@ -121,10 +121,10 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
             "0.125000 0.500000000 -0.250000000 1.000000000 0.000000000 0.000000000 0.707106781 0.707106781\n"
             "0.375000 1.000000000 0.125000000 2.000000000 1.000000000 0.000000000 0.000000000 0.000000000\n");
   EXPECT_EQ(slurp(dir / "keyframes.txt"),
-            "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame\n"
-            "0 0.000000 0 0 0.000000 start -\n"
-            "4 0.125000 0 30 0.012500 ransac 0\n"
-            "10 0.375000 1 0 0.000000 start -\n");
+            "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m\n"
+            "0 0.000000 0 0 0.000000 start - -\n"
+            "4 0.125000 0 30 0.012500 ransac 0 0.0250\n"
+            "10 0.375000 1 0 0.000000 start - -\n");
   EXPECT_EQ(slurp(dir / "frames.csv"),
             "index,timestamp,inliers,valid,selected,sharpness,features,segment\n"
             "0,0.000000,-1,0,1,101.250,500,0\n"
@@ -282,10 +282,10 @@ TEST(RunRecordIo, OptionalPartsStayAbsent) {
 TEST(RunRecordIo, SummaryDerivesSegmentsCountsAndFractions) {
   RunRecord r;
   for (std::size_t f = 0; f <= 12; ++f) r.frames.push_back({f, f / 30.0, 10, true, false, 1.0, 100, 0});
-  r.keyframes = {{0, 0.0, 0, 0, 0, "start", {}},
-                 {4, 0.1, 0, 20, 0, "ransac", 0},
-                 {10, 0.3, 1, 0, 0, "start", {}},
-                 {12, 0.4, 1, 20, 0, "ransac", 10}};
+  r.keyframes = {{0, 0.0, 0, 0, 0, "start", {}, {}},
+                 {4, 0.1, 0, 20, 0, "ransac", 0, {}},
+                 {10, 0.3, 1, 0, 0, "start", {}, {}},
+                 {12, 0.4, 1, 20, 0, "ransac", 10, {}}};
   r.breaks = {{4, 1}};
   r.windows.resize(5);
   r.frames_read = 13;
@@ -337,6 +337,9 @@ TEST(RunRecordIo, KeyframeRowOfAnEvent) {
   EXPECT_EQ(r.path, "ransac+icp");
   EXPECT_DOUBLE_EQ(r.rmse_m, 0.01);
   EXPECT_EQ(r.reference_frame_index, std::optional<std::size_t>(3));
+  EXPECT_FALSE(r.sigma_m);  // an estimator that gives no information
+  k.registration.sigma.translation_m = 0.02;
+  EXPECT_EQ(keyframe_row(k).sigma_m, std::optional<double>(0.02));
 }
 
 TEST(RunRecordIo, GroundTruthGivesTheAteAndThePath) {
@@ -406,10 +409,10 @@ TEST(RunRecordIo, MalformedFilesNameTheFileAndTheLine) {
   EXPECT_EQ(e.line(), 1u);
 
   e = read_error("keyframes",
-                 [](const fs::path& d) { edit(d / "keyframes.txt", " ransac 0\n", " ransac\n"); });
+                 [](const fs::path& d) { edit(d / "keyframes.txt", " ransac 0 0.0250\n", " ransac 0\n"); });
   EXPECT_EQ(fs::path(e.path()).filename().string(), "keyframes.txt");
   EXPECT_EQ(e.line(), 3u);
-  EXPECT_EQ(e.message(), "expected 7 fields, found 6");
+  EXPECT_EQ(e.message(), "expected 8 fields, found 7");
 
   e = read_error("windows", [](const fs::path& d) { edit(d / "windows.csv", "4@2:", "9@2:"); });
   EXPECT_EQ(fs::path(e.path()).filename().string(), "windows.csv");

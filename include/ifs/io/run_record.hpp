@@ -3,6 +3,8 @@
 // RunRecord: the files `ifs run` writes into its output folder, one schema, written and read here (ifs::io).
 #pragma once
 
+#include <cmath>
+
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -29,6 +31,10 @@ struct KeyframeRow {
   /// directions were unobserved (kept from the features or the prediction): "ransac+icp/dof1".
   std::string path = "start";
   std::optional<std::size_t> reference_frame_index;  ///< unset ("-") at a segment start
+  /// The registration's one-sigma bound on the keyframe's position relative to its reference
+  /// [m] (RigidResult::sigma; for a refined step, the features' own); unset ("-") where the
+  /// estimator gives none (dense results) or at a segment start.
+  std::optional<double> sigma_m;
 };
 
 /// A keyframe event as its keyframes.txt line.
@@ -45,6 +51,7 @@ inline KeyframeRow keyframe_row(const KeyframeEvent& k) {
     if (k.registration.degenerate_dof > 0) r.path += "/dof" + std::to_string(k.registration.degenerate_dof);
   }
   r.reference_frame_index = k.reference_frame_index;
+  if (!k.segment_start && std::isfinite(k.registration.sigma.translation_m)) r.sigma_m = k.registration.sigma.translation_m;
   return r;
 }
 
