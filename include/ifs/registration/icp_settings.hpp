@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ifs/registration/point_cloud.hpp>
+#include <ifs/registration/uncertainty.hpp>
 
 namespace ifs {
 
@@ -54,9 +55,10 @@ struct IcpSettings {
   /// sigma(z) = depth_noise_base_m + depth_noise_m_per_m2 * (z - depth_noise_offset_m)^2
   /// (Nguyen, Izadi and Lovell 2012), z the depth of each point in its own camera frame.
   bool depth_weighted = false;
-  double depth_noise_base_m = 0.0012;
-  double depth_noise_m_per_m2 = 0.0019;
-  double depth_noise_offset_m = 0.4;
+  /// (The library's one axial model, DepthNoiseModel in registration/uncertainty.hpp.)
+  double depth_noise_base_m = DepthNoiseModel{}.base_m;
+  double depth_noise_m_per_m2 = DepthNoiseModel{}.m_per_m2;
+  double depth_noise_offset_m = DepthNoiseModel{}.offset_m;
   /// Clouds register_frames builds (both frames: point budget, sampling, normals).
   CloudSettings cloud;
 };

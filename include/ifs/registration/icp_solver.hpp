@@ -52,8 +52,11 @@ using PreparedCloud = BasicPreparedCloud<>;
 namespace detail {
 
 inline double depth_sigma_m(const IcpSettings& s, double z) {
-  const double dz = z - s.depth_noise_offset_m;
-  return s.depth_noise_base_m + s.depth_noise_m_per_m2 * dz * dz;
+  DepthNoiseModel m;
+  m.base_m = s.depth_noise_base_m;
+  m.m_per_m2 = s.depth_noise_m_per_m2;
+  m.offset_m = s.depth_noise_offset_m;
+  return m.axial_sigma_m(z);
 }
 
 /// A matched pair: candidate point `c` and its nearest origin point `o`, with its weight.
