@@ -177,6 +177,11 @@ void add_run_command(CLI::App& app) {
                   "under the depth-noise model are invalid (inliers along a line, or few and far; 0: off)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--max-rotation-rate", a->config.max_rotation_rate_dps,
+                  "Registrations that turn the camera faster than this [deg/s] over the time between their frames "
+                  "are invalid (a half-turn flip between frames a few apart; 0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--selector-stride", a->config.selector_stride, "k of --selector stride")->capture_default_str();
   cmd->add_flag_callback("--no-verify", [a] { a->config.verify.enabled = false; },
                "IFS without its verification (the paper's rule alone). By default IFS takes a candidate beyond the window's best-supported frame only when a witness "

@@ -328,6 +328,54 @@ TEST(Pipeline, DenseFallbackWithoutAKnownMotionClaimsNothing) {
   for (const auto& f : o.frames) EXPECT_FALSE(f.selected);
 }
 
+// RANSAC, except that frame 12 registered to frame 11 comes out turned by half a turn about
+// the optical axis (the flip that symmetric structure gives), with all its inliers.
+struct FlipsOneStep {
+  RansacSvdEstimator inner;
+  RigidResult estimate(const Correspondences& c, const FrameFeatures& origin, const FrameFeatures& candidate) const {
+    RigidResult r = inner.estimate(c);
+    if (origin.frame_index == 11 && candidate.frame_index == 12)
+      r.T_origin_candidate.linear() = r.T_origin_candidate.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+    return r;
+  }
+};
+
+StepOutput run_flipping(const SyntheticWorld& w, double max_rotation_rate_dps) {
+  Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BruteForceMatcher, ConsecutiveSelector, FlipsOneStep> p;
+  p.store.extractor.world = &w;
+  p.settings.max_rotation_rate_dps = max_rotation_rate_dps;
+  StepOutput all;
+  for (std::size_t k = 0; k < w.truth.size(); ++k) all.append(p.push(bare_frame(k, w.truth[k].timestamp_s)));
+  all.append(p.finish());
+  return all;
+}
+
+TEST(Pipeline, AHalfTurnBetweenNeighbouringFramesIsNotARegistration) {
+  const SyntheticWorld w(30, 0);
+  const Trajectory truth = truth_from_first(w);
+  // At the default bound (600 deg/s: 20 deg between frames 1/30 s apart) the flipped 11 -> 12
+  // is invalid; the backtrack registers 12 to 10 instead and the trajectory stays exact.
+  const StepOutput o = run_flipping(w, PipelineSettings{}.max_rotation_rate_dps);
+  EXPECT_TRUE(o.breaks.empty());
+  bool seen = false;
+  for (const auto& k : o.keyframes) {
+    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
+        << "keyframe " << k.frame.index;
+    EXPECT_LT(pose_difference(truth[k.frame.index].T_world_camera, k.T_world_camera).rotation_deg, 1e-4);
+    if (k.frame.index == 12) {
+      seen = true;
+      EXPECT_EQ(k.reference_frame_index, std::optional<std::size_t>(10));
+    }
+  }
+  EXPECT_TRUE(seen);
+  // Without the bound the flip is taken: keyframe 12 is half a turn off.
+  const StepOutput flipped = run_flipping(w, 0.0);
+  bool off = false;
+  for (const auto& k : flipped.keyframes)
+    if (k.frame.index == 12) off = pose_difference(truth[12].T_world_camera, k.T_world_camera).rotation_deg > 179.0;
+  EXPECT_TRUE(off);
+}
+
 TEST(Pipeline, IsDeterministic) {
   const SyntheticWorld w(150, 8);
   const StepOutput a = run_synthetic(w, IfsSelector{}), b = run_synthetic(w, IfsSelector{});

@@ -78,6 +78,9 @@ struct PipelineConfig {
   /// bound [m] are invalid (RansacSettings::max_translation_sigma_m; 0: off). 0.05 was chosen
   /// on the tune hallways (0.03-0.08 tried) and left 7-Scenes unchanged; see README.
   double max_sigma_m = 0.05;
+  /// Registrations turning faster than this [deg/s] are invalid
+  /// (PipelineSettings::max_rotation_rate_dps; 0: off).
+  double max_rotation_rate_dps = PipelineSettings{}.max_rotation_rate_dps;
   // Outputs.
   bool map = true;        ///< fuse the keyframes into a voxel map
   double voxel_m = 0.02;  ///< its voxel size
@@ -93,6 +96,7 @@ struct PipelineConfig {
     ps.backtrack = backtrack;
     ps.guided = guided;
     ps.dense_fallback = dense_fallback;
+    ps.max_rotation_rate_dps = max_rotation_rate_dps;
     return ps;
   }
   /// RANSAC's settings.
@@ -130,7 +134,8 @@ struct PipelineConfig {
 ///   "default"  the library's defaults (PipelineConfig{}).
 ///   "paper"    the configuration the papers' rows were measured with before the robust defaults
 ///              (ifs 0.1): OpenCV's ORB detector, RANSAC alone (no dense refinement or fallback),
-///              no guided matching, no check of how well the inliers determine the motion. Plans that reproduce the papers' tables name it, so their
+///              no guided matching, no check of how well the inliers determine the motion nor of
+///              the rotation rate. Plans that reproduce the papers' tables name it, so their
 ///              rows do not move when the defaults change.
 /// Throws InvalidArgument naming the presets for any other name.
 inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
@@ -147,6 +152,7 @@ inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
     c.guided.enabled = false;
     c.dense_fallback = false;
     c.max_sigma_m = 0.0;
+    c.max_rotation_rate_dps = 0.0;
     return c;
   }
   throw InvalidArgument("--preset '" + name + "': expected default or paper");

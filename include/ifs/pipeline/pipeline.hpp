@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <deque>
 #include <memory>
@@ -256,12 +257,26 @@ class Pipeline {
         }
       }
     }
+    check_rotation_rate(r, origin, candidate);
     if (times) {
       times->matching_s += std::chrono::duration<double>(t1 - t0).count();
       times->ransac_s += seconds_since(t1);
       ++times->registrations;
     }
     return r;
+  }
+
+  // PipelineSettings::max_rotation_rate_dps: a valid result turning faster than the bound over
+  // the time between its frames becomes invalid.
+  void check_rotation_rate(RigidResult& r, const Features& origin, const Features& candidate) const {
+    const double rate = settings.max_rotation_rate_dps;
+    const double dt = std::abs(candidate.timestamp_s - origin.timestamp_s);
+    if (!r.valid || rate <= 0.0 || !(dt > 0.0)) return;
+    const double deg = rotation_angle_rad(r.T_origin_candidate.linear()) * detail::kDegPerRad;
+    if (deg > rate * dt) {
+      r.valid = false;
+      r.failure = "implausible rotation rate";
+    }
   }
 
   // Lets the selector decide on window `w` and records the decision.
@@ -399,6 +414,7 @@ class Pipeline {
       Entry& cand = buffer_[i];
       const Pose predicted = predict(ref.frame_index, cand.frame.index);
       RigidResult r = estimator.estimate_dense(*ref.features, *cand.features, predicted);
+      check_rotation_rate(r, *ref.features, *cand.features);
       ++times_.registrations;
       if (r.valid && r.degenerate_dof > 0 && !velocity_) {
         // The unobserved directions would keep a prediction that knows no motion (a segment's

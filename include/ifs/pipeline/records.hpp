@@ -41,6 +41,13 @@ struct PipelineSettings {
   /// registration is valid, with an overlap within 10% of the window's best, becomes the next
   /// origin (rule "dense"). Directions the geometry leaves unobserved keep the prediction.
   bool dense_fallback = true;
+  /// A registration that turns the camera faster than this [deg/s] over the time between its
+  /// two frames is invalid ("implausible rotation rate"); 0: off. A hand-held or dog-borne
+  /// sensor turns at about 200 deg/s at most (the ground truth of the hallway gaits peaks at
+  /// 190, 7-Scenes at 42, TUM fr1/xyz at 59); 600 leaves a 3x margin and still rejects the
+  /// half-turn flips that symmetric structure gives between frames a few apart. Needs the
+  /// frames' timestamps: pairs with no time between them are not checked.
+  double max_rotation_rate_dps = 600.0;
 };
 
 /// A keyframe: a frame selected as origin, with its pose.
