@@ -83,6 +83,21 @@ if(IFS_WITH_NANOFLANN)
   endif()
 endif()
 
+# ---- ifs::ceres: pose-graph optimisation with Ceres (optional) -----------------------------
+option(IFS_WITH_CERES "Build ifs::ceres (pose-graph optimisation) when Ceres is found" ON)
+set(IFS_HAVE_CERES OFF)
+if(IFS_WITH_CERES)
+  find_package(Ceres QUIET)
+  if(Ceres_FOUND AND TARGET Ceres::ceres)
+    set(IFS_HAVE_CERES ON)
+    add_subdirectory(src/ceres)
+    list(APPEND IFS_EXPORTED_TARGETS ifs_ceres)
+  else()
+    message(STATUS "ifs: Ceres not found, ifs::ceres is not built")
+  endif()
+endif()
+# ---- end of ifs::ceres ----------------------------------------------------------------------
+
 # ---- ifs::testing: header only, GoogleTest conformance suites for user policies (optional) ----
 # include/ifs/testing/*.hpp: one typed test suite per pipeline seam and for NeighbourIndex.
 # Built and exported (component `testing` of the package) only when GoogleTest is found.

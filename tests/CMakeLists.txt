@@ -20,6 +20,7 @@ endfunction()
 ifs_add_test_binary(ifs_core_tests core ifs::core)
 ifs_add_test_binary(ifs_sim_tests sim ifs::sim)  # the synthetic hallway and the gait blur
 ifs_add_test_binary(ifs_io_tests io ifs::io)
+ifs_add_test_binary(ifs_mapping_tests mapping ifs::core ifs::io ifs::sim)  # the TSDF volume and its PLY meshes
 
 # ---- public headers of the Eigen-only modules ------------------------------------------------
 # core, pipeline, registration, eval, io (its headers only: ifs::io's .cpp files may use more) and
@@ -29,7 +30,7 @@ ifs_add_test_binary(ifs_io_tests io ifs::io)
 # (concepts on). tests/headers/check_headers.py checks, as ctests, that they include nothing but
 # the standard library, Eigen and each other (no OpenCV, FLANN, nanoflann, OpenNI2, nlohmann-json),
 # that no include/ifs header is in an include cycle, and that every umbrella is complete.
-set(IFS_EIGEN_ONLY_MODULES core pipeline registration eval io sim)
+set(IFS_EIGEN_ONLY_MODULES core pipeline registration eval io sim mapping)
 set(IFS_EIGEN_ONLY_HEADERS "")
 foreach(m ${IFS_EIGEN_ONLY_MODULES})
   file(GLOB hs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/ifs/${m}/*.hpp)
@@ -72,6 +73,12 @@ else()
   message(STATUS "ifs: no Python 3, the header checks headers.eigen_only/no_cycles/umbrellas_complete are off")
 endif()
 # ---- end of the public headers ---------------------------------------------------------------
+
+# ---- ifs::ceres: the pose-graph optimiser ---------------------------------------------------
+if(TARGET ifs::ceres)
+  ifs_add_test_binary(ifs_ceres_tests ceres ifs::ceres ifs::core)
+endif()
+# ---- end of ifs::ceres ----------------------------------------------------------------------
 
 if(TARGET ifs_opencv)
   ifs_add_test_binary(ifs_opencv_tests opencv ifs::opencv ifs::sim ${OpenCV_LIBS})  # sim: GaitBlur on 7-Scenes

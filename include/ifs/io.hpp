@@ -4,8 +4,10 @@
 // Complete: the ctest headers.umbrellas_complete fails when a header of include/ifs/io/ is missing here.
 #pragma once
 
+#include <ifs/io/g2o.hpp>
 #include <ifs/io/keyframe_list.hpp>
 #include <ifs/io/line_reader.hpp>
+#include <ifs/io/mesh_ply.hpp>
 #include <ifs/io/redwood_log.hpp>
 #include <ifs/io/run_record.hpp>
 #include <ifs/io/tum_io.hpp>

@@ -451,12 +451,13 @@ std::optional<double> coverage_of(const RunRecord& rec, const std::map<std::size
 }
 
 // The fraction of the ground-truth path (over the frames the run read) that its longest
-// consistent stretch spans (longest_consistent_stretch over the keyframes).
+// consistent stretch spans (longest_consistent_stretch over the keyframes), over the back-end's
+// pieces where it ran (segments it re-joined count as one), else over the segments.
 std::optional<double> consistent_coverage_of(const RunRecord& rec, const std::map<std::size_t, double>& t_of,
                                              const Trajectory& gt) {
   if (t_of.size() < 2) return std::nullopt;
   std::map<long long, int> segment_at;  // keyframe timestamp [us] -> segment
-  for (const auto& k : rec.keyframes) segment_at[std::llround(k.timestamp_s * 1e6)] = k.segment;
+  for (const auto& k : rec.keyframes) segment_at[std::llround(k.timestamp_s * 1e6)] = k.piece.value_or(k.segment);
   std::vector<int> segment_of;
   for (const auto& p : rec.trajectory) {
     const auto it = segment_at.find(std::llround(p.timestamp_s * 1e6));
@@ -536,11 +537,12 @@ void run_compare(const CompareArgs& a) {
   std::ofstream csv(dir / "results.csv");
   csv << "input,method,status,ate_rmse_m,rpe_m_per_s,rpe_deg_per_s,coverage,consistent_coverage,frames,keyframes,segments,breaks,"
          "longest_segment_fraction,wall_s,cpu_s,cpu_load_pct,peak_rss_mb,decode_s,features_s,matching_s,ransac_s,"
-         "selection_s,error\n";
+         "selection_s,odometry_ate_rmse_m,loop_candidates,loops_accepted,loops_removed,joins,pieces,error\n";
   std::ofstream md(dir / "results.md");
-  md << "| input | method | ATE RMSE [m] | RPE [m/s] | coverage | consistent | frames | keyframes | segments | "
-        "longest segment | wall [s] | CPU [s] | CPU load | peak RSS [MB] | status |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| input | method | ATE RMSE [m] | odometry ATE [m] | RPE [m/s] | coverage | consistent | frames | keyframes | "
+        "segments | pieces | loops kept / candidates | joins | longest segment | wall [s] | CPU [s] | CPU load | "
+        "peak RSS [MB] | status |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const double load = r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN;
     json j = {{"input", r.input},   {"method", r.method},           {"ok", r.ok},
@@ -554,6 +556,7 @@ void run_compare(const CompareArgs& a) {
     if (r.ok) {  // as the run's run.json has them
       const json run = json::parse(run_json_text(*r.rec));
       for (const char* k : {"counts", "times", "longest_segment_fraction", "parameters"}) j[k] = run[k];
+      if (run.contains("backend")) j["backend"] = run["backend"];
     }
     all.push_back(j);
     std::string err = r.error;
@@ -568,12 +571,21 @@ void run_compare(const CompareArgs& a) {
         << ',' << fmt(r.wall_s, 3) << ',' << fmt(r.cpu_s, 3) << ',' << fmt(load, 1) << ',' << fmt(r.peak_rss_mb, 1);
     for (double v : {r.fig.decode_s, r.fig.features_s, r.fig.matching_s, r.fig.ransac_s, r.fig.selection_s})
       csv << ',' << fmt(v, 3);
+    const BackendSummary* be = r.rec && r.rec->backend ? &*r.rec->backend : nullptr;
+    const double odo = be && be->odometry_ate ? be->odometry_ate->rmse_m : NAN;
+    csv << ',' << fmt(odo, 6);
+    for (double v : {be ? double(be->loop_candidates) : NAN, be ? double(be->loops_accepted) : NAN,
+                     be ? double(be->loops_removed) : NAN, be ? double(be->joins) : NAN, be ? double(be->pieces) : NAN})
+      csv << ',' << fmt(v, 0);
     csv << ',' << err << '\n';
-    md << "| " << r.input_name << " | " << r.method << " | " << fmt(r.fig.ate_rmse_m, 4) << " | "
+    md << "| " << r.input_name << " | " << r.method << " | " << fmt(r.fig.ate_rmse_m, 4) << " | " << fmt(odo, 4) << " | "
        << fmt(r.rpe_m_per_s.value_or(NAN), 4) << " | " << fmt(100 * r.coverage.value_or(NAN), 1) << "% | "
        << fmt(100 * r.consistent.value_or(NAN), 1) << "% | "
        << fmt(r.fig.frames, 0) << " | "
        << fmt(r.fig.keyframes, 0) << " | " << fmt(r.fig.segments, 0) << " | "
+       << (be ? std::to_string(be->pieces) : std::string("-")) << " | "
+       << (be ? std::to_string(be->loops_accepted) + " / " + std::to_string(be->loop_candidates) : std::string("-"))
+       << " | " << (be ? std::to_string(be->joins) : std::string("-")) << " | "
        << fmt(100 * r.fig.longest_segment, 1) << "% | " << fmt(r.wall_s, 2) << " | "
        << fmt(r.cpu_s, 2) << " | " << fmt(load, 0) << "% | " << fmt(r.peak_rss_mb, 0) << " | "
        << (r.ok ? std::string("ok") : "failed: " + r.error) << " |\n";

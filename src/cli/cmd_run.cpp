@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <ifs/core/error.hpp>
+#include <ifs/io/mesh_ply.hpp>
 #include <ifs/io/run_record.hpp>
 #include <ifs/odometry/odometry.hpp>
 
@@ -55,17 +56,54 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   rec.peak_rss_mb = double(ru.ru_maxrss) / 1024.0;
+  if (run.backend) {
+    const BackendRun& b = *run.backend;
+    rec.odometry = b.odometry;
+    rec.graph = b.graph;
+    for (std::size_t i = 0; i < rec.keyframes.size() && i < b.piece_of_keyframe.size(); ++i)
+      rec.keyframes[i].piece = b.piece_of_keyframe[i];
+    rec.loops.emplace();
+    BackendSummary s;
+    for (const auto& c : b.candidates) {
+      rec.loops->push_back({c.from_frame_index, c.to_frame_index, c.source, c.score, c.inliers, c.overlap, c.accepted,
+                            c.join, c.removed, c.reason});
+      s.loop_candidates += 1;
+      s.loops_accepted += c.accepted && !c.removed && !c.join ? 1 : 0;
+      s.loops_removed += c.removed ? 1 : 0;
+      s.joins += c.accepted && !c.removed && c.join ? 1 : 0;
+    }
+    for (const auto& e : b.graph.edges) s.local_edges += e.kind == EdgeKind::kLocal ? 1 : 0;
+    s.pieces = b.pieces;
+    s.optimizations = b.optimizations;
+    s.optimizer = b.optimizer_available;
+    s.seconds = b.seconds;
+    s.bytes_per_keyframe = b.graph.nodes.empty() ? 0 : b.keyframe_bytes / b.graph.nodes.size();
+    s.graph_bytes = b.graph_bytes;
+    rec.backend = s;
+  }
   if (const Trajectory* gt = src.ground_truth(); gt && !gt->empty()) evaluate_against_ground_truth(rec, *gt);
   if (run.map) run.map->write_ply((fs::path(a.out_dir) / "map.ply").string());
+  if (run.mesh && run.mesh_stats) {
+    write_mesh_ply((fs::path(a.out_dir) / "mesh.ply").string(), *run.mesh);
+    const auto& m = *run.mesh_stats;
+    rec.model = ModelSummary{"mesh", m.voxel_m, m.truncation_m, m.keyframes, run.mesh->vertices.size(),
+                             run.mesh->triangles.size(), m.blocks, m.memory_bytes, m.integrate_s, m.extract_s};
+  }
   write_run_record(a.out_dir, rec);
 
   if (!a.quiet) {
     const RunSummary sum = summarize_run(rec);
     std::printf("frames %zu, keyframes %zu, segments %zu, breaks %zu, %.1f fps\n", rec.frames_read,
                 rec.keyframes.size(), sum.counts.segments, rec.breaks.size(), sum.fps);
+    if (rec.backend)
+      std::printf("back-end: %zu loop candidates, %zu loops accepted (%zu removed), %zu joins, %zu piece(s)%s\n",
+                  rec.backend->loop_candidates, rec.backend->loops_accepted, rec.backend->loops_removed,
+                  rec.backend->joins, rec.backend->pieces, rec.backend->optimizer ? "" : " (built without the optimiser)");
     if (rec.ate)
       std::printf("ATE RMSE %.4f m over %zu keyframes (ground truth path %.2f m)\n", rec.ate->rmse_m, rec.ate->pairs,
                   rec.ground_truth_path_m.value_or(0.0));
+    if (rec.backend && rec.backend->odometry_ate)
+      std::printf("odometry alone: ATE RMSE %.4f m\n", rec.backend->odometry_ate->rmse_m);
     std::printf("wrote %s\n", a.out_dir.c_str());
   }
 }
@@ -90,7 +128,7 @@ void add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Visual odometry with the Intelligent Frame Selector: trajectory, keyframes, map");
   cmd->add_option("INPUT", a->input, "Data-set folder (7-Scenes, TUM, pose list) or .oni file")->required();
-  cmd->add_option("--out", a->out_dir, "Output folder (trajectory.tum, keyframes.txt, frames.csv, windows.csv, map.ply, run.json)")
+  cmd->add_option("--out", a->out_dir, "Output folder (trajectory.tum, odometry.tum, keyframes.txt, frames.csv, windows.csv, loops.csv, graph.g2o, map.ply, run.json)")
       ->required();
   cmd->add_option_function<std::string>(
          "--preset", [a](const std::string& name) { a->config = apply_preset(a->config, name); },
@@ -182,6 +220,24 @@ void add_run_command(CLI::App& app) {
                   "are invalid (a half-turn flip between frames a few apart; 0: off)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  // The mapping back-end.
+  BackendSettings& be = a->config.backend;
+  cmd->add_flag_callback("--no-backend", [a] {
+        a->config.backend.loops = a->config.backend.rejoin = a->config.backend.optimize = false;
+        a->config.backend.local_edges = 0;
+      },
+      "Odometry alone: no local edges, loops, re-joining or optimisation (trajectory.tum is the front-end's)");
+  cmd->add_flag_callback("--no-loops", [a] { a->config.backend.loops = false; }, "No loop closure");
+  cmd->add_flag_callback("--no-rejoin", [a] { a->config.backend.rejoin = false; },
+                         "Broken segments are not re-joined (each stays its own piece)");
+  cmd->add_flag_callback("--no-optimize", [a] { a->config.backend.optimize = false; },
+                         "No pose-graph optimisation (the graph is built and written, the poses stay the odometry's)");
+  cmd->add_option("--loop-every", be.loop_every, "Look for loops at every K-th keyframe (the seed: 40)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--local-edges", be.local_edges, "Registrations to the previous K keyframes (besides the odometry step)")
+      ->capture_default_str();
+  cmd->add_option("--loop-min-inliers", be.verify.min_inliers, "Feature inliers a loop or join needs")->capture_default_str();
   cmd->add_option("--selector-stride", a->config.selector_stride, "k of --selector stride")->capture_default_str();
   cmd->add_flag_callback("--no-verify", [a] { a->config.verify.enabled = false; },
                "IFS without its verification (the paper's rule alone). By default IFS takes a candidate beyond the window's best-supported frame only when a witness "
@@ -205,7 +261,21 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--sharpness-level", a->config.sharpness_level, "Factor on the window's mean sharpness (--selector sharpness)")
       ->capture_default_str();
   cmd->add_option("--voxel", a->config.voxel_m, "Map voxel size [m]")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_flag_callback("--no-map", [a] { a->config.map = false; }, "Do not fuse map.ply");
+  cmd->add_flag_callback("--no-map", [a] { a->config.map = false; }, "No model (--model none)");
+  cmd->add_option_function<std::string>(
+         "--model",
+         [a](const std::string& m) {
+           a->config.map = m != "none";
+           if (m != "none") a->config.model = m;
+         },
+         "mesh (TSDF of the keyframes at their final poses, marching cubes: mesh.ply) | cloud (voxel point cloud: "
+         "map.ply) | none")
+      ->check(CLI::IsMember({"mesh", "cloud", "none"}))
+      ->default_str("mesh");
+  cmd->add_option("--mesh-voxel", a->config.mesh_voxel_m,
+                  "The mesh's TSDF voxel [m] (0: from the keyframes' depth range, at least 0.02)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--full-matrix", a->config.full_matrix,
                 "Also register every frame to each of the N before it: matrix.csv (slow; for histogram pictures)");
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // The run folder's files: writers (the byte format `ifs run` has always written) and readers.
+#include <ifs/io/g2o.hpp>
 #include <ifs/io/run_record.hpp>
 
 #include <algorithm>
@@ -34,10 +35,11 @@ namespace {
 
 constexpr const char* kTrajectoryHeader = "# ifs run: keyframe poses T_world_camera, selector ";
 constexpr const char* kKeyframesHeader =
-    "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m";
+    "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m piece";
 constexpr const char* kFramesHeader = "index,timestamp,inliers,valid,selected,sharpness,features,segment";
 constexpr const char* kWindowsHeader = "origin,threshold,chosen,rule,local_maxima,histogram,checks,backtrack";
 constexpr const char* kMatrixHeader = "from,to,inliers";
+constexpr const char* kLoopsHeader = "from,to,source,score,inliers,overlap,accepted,join,removed,reason";
 
 // ---- writing ---------------------------------------------------------------------------
 
@@ -57,9 +59,10 @@ void write_keyframes(std::ostream& out, const std::vector<KeyframeRow>& rows) {
         << ' ' << k.inliers << ' ' << k.rmse_m << ' ' << k.path << ' '
         << (k.reference_frame_index ? std::to_string(*k.reference_frame_index) : "-") << ' ';
     if (k.sigma_m)
-      out << std::setprecision(4) << *k.sigma_m << '\n';
+      out << std::setprecision(4) << *k.sigma_m;
     else
-      out << "-\n";
+      out << '-';
+    out << ' ' << (k.piece ? std::to_string(*k.piece) : "-") << '\n';
   }
 }
 
@@ -149,6 +152,7 @@ class Row {
   }
 
   const std::string& text(std::size_t k) const { return fields_[k]; }
+  std::size_t size() const noexcept { return fields_.size(); }
   long long integer(std::size_t k, const std::string& value, long long min) const {
     long long v = 0;
     if (!parse_long(value, v) || v < min) bad(k, min >= 0 ? "a whole number >= 0" : "a whole number", value);
@@ -212,7 +216,11 @@ std::vector<KeyframeRow> read_keyframes(const fs::path& file) {
   LineReader lines(in);
   for (std::string line; lines.next(line);) {
     if (line.back() == '\r') line.pop_back();
-    const Row r(file.string(), lines.line_number(), names, split(line, ' '));
+    std::vector<std::string> fields = split(line, ' ');
+    // Schema 0 and 1 files have no piece column.
+    std::vector<std::string> expected = names;
+    if (fields.size() + 1 == names.size()) expected.pop_back();
+    const Row r(file.string(), lines.line_number(), std::move(expected), std::move(fields));
     KeyframeRow k;
     k.frame_index = r.index(0);
     k.timestamp_s = r.real(1);
@@ -222,6 +230,7 @@ std::vector<KeyframeRow> read_keyframes(const fs::path& file) {
     k.path = r.text(5);
     if (r.text(6) != "-") k.reference_frame_index = r.index(6);
     if (r.text(7) != "-") k.sigma_m = r.real(7);
+    if (r.size() > 8 && r.text(8) != "-") k.piece = r.signed_int(8);
     rows.push_back(std::move(k));
   }
   return rows;
@@ -369,6 +378,13 @@ json parse_json_file(const fs::path& file) {
   }
 }
 
+/// An "ate" object of run.json (members named with `where` in errors).
+AteSummary ate_of(const JsonReader& r, const json& a, const std::string& where) {
+  return AteSummary{r.get<double>(a, "rmse_m", where),     r.get<double>(a, "mean_m", where),
+                    r.get<double>(a, "median_m", where),   r.get<double>(a, "max_m", where),
+                    r.get<std::size_t>(a, "pairs", where), r.get<std::string>(a, "alignment", where)};
+}
+
 /// run.json into the record: everything but the files' rows.
 void read_run_json(const fs::path& file, RunRecord& rec) {
   const json j = parse_json_file(file);
@@ -422,13 +438,40 @@ void read_run_json(const fs::path& file, RunRecord& rec) {
   rec.summary.fps = r.get<double>(t, "fps", "times.");
   rec.peak_rss_mb = r.get<double>(t, "peak_rss_mb", "times.");
 
-  if (j.contains("ate")) {
-    const json& a = j["ate"];
-    rec.ate = AteSummary{r.get<double>(a, "rmse_m", "ate."),     r.get<double>(a, "mean_m", "ate."),
-                         r.get<double>(a, "median_m", "ate."),   r.get<double>(a, "max_m", "ate."),
-                         r.get<std::size_t>(a, "pairs", "ate."), r.get<std::string>(a, "alignment", "ate.")};
-  }
+  if (j.contains("ate")) rec.ate = ate_of(r, j["ate"], "ate.");
   if (j.contains("ground_truth_path_m")) rec.ground_truth_path_m = r.get<double>(j, "ground_truth_path_m");
+  if (j.contains("backend")) {
+    const json& b = j["backend"];
+    BackendSummary s;
+    s.loop_candidates = r.get<std::size_t>(b, "loop_candidates", "backend.");
+    s.loops_accepted = r.get<std::size_t>(b, "loops_accepted", "backend.");
+    s.loops_removed = r.get<std::size_t>(b, "loops_removed", "backend.");
+    s.joins = r.get<std::size_t>(b, "joins", "backend.");
+    s.pieces = r.get<std::size_t>(b, "pieces", "backend.");
+    s.local_edges = r.get<std::size_t>(b, "local_edges", "backend.");
+    s.optimizations = r.get<std::size_t>(b, "optimizations", "backend.");
+    s.optimizer = r.member(b, "optimizer", "backend.").is_boolean() && b["optimizer"].get<bool>();
+    s.seconds = r.get<double>(b, "seconds", "backend.");
+    s.bytes_per_keyframe = r.get<std::size_t>(b, "bytes_per_keyframe", "backend.");
+    s.graph_bytes = r.get<std::size_t>(b, "graph_bytes", "backend.");
+    if (b.contains("odometry_ate")) s.odometry_ate = ate_of(r, b["odometry_ate"], "backend.odometry_ate.");
+    rec.backend = s;
+  }
+  if (j.contains("model")) {
+    const json& m = j["model"];
+    ModelSummary s;
+    s.kind = r.get<std::string>(m, "kind", "model.");
+    s.voxel_m = r.get<double>(m, "voxel_m", "model.");
+    s.truncation_m = r.get<double>(m, "truncation_m", "model.");
+    s.keyframes = r.get<std::size_t>(m, "keyframes", "model.");
+    s.vertices = r.get<std::size_t>(m, "vertices", "model.");
+    s.triangles = r.get<std::size_t>(m, "triangles", "model.");
+    s.blocks = r.get<std::size_t>(m, "blocks", "model.");
+    s.memory_bytes = r.get<std::size_t>(m, "memory_bytes", "model.");
+    s.integrate_s = r.get<double>(m, "integrate_s", "model.");
+    s.extract_s = r.get<double>(m, "extract_s", "model.");
+    rec.model = s;
+  }
 }
 
 }  // namespace
@@ -470,7 +513,20 @@ void evaluate_against_ground_truth(RunRecord& rec, const Trajectory& gt) {
     rec.ate = AteSummary{ate.translation.rmse, ate.translation.mean,  ate.translation.median,
                          ate.translation.max,  ate.translation.pairs, "se3"};
   rec.ground_truth_path_m = gt.path_length_m();
+  if (rec.backend && rec.odometry) {
+    const AteResult o = absolute_trajectory_error(gt, *rec.odometry, 0.02);
+    if (o.valid)
+      rec.backend->odometry_ate = AteSummary{o.translation.rmse, o.translation.mean,  o.translation.median,
+                                             o.translation.max,  o.translation.pairs, "se3"};
+  }
 }
+
+namespace {
+json ate_json(const AteSummary& a) {
+  return {{"rmse_m", a.rmse_m}, {"mean_m", a.mean_m}, {"median_m", a.median_m},
+          {"max_m", a.max_m},   {"pairs", a.pairs},   {"alignment", a.alignment}};
+}
+}  // namespace
 
 std::string run_json_text(const RunRecord& rec) {
   const RunSummary s = summarize_run(rec);
@@ -509,10 +565,25 @@ std::string run_json_text(const RunRecord& rec) {
                 {"selection_s", rec.stages.selection_s},
                 {"fps", s.fps},
                 {"peak_rss_mb", rec.peak_rss_mb}};
-  if (rec.ate)
-    j["ate"] = {{"rmse_m", rec.ate->rmse_m}, {"mean_m", rec.ate->mean_m}, {"median_m", rec.ate->median_m},
-                {"max_m", rec.ate->max_m},   {"pairs", rec.ate->pairs},   {"alignment", rec.ate->alignment}};
+  if (rec.ate) j["ate"] = ate_json(*rec.ate);
   if (rec.ground_truth_path_m) j["ground_truth_path_m"] = *rec.ground_truth_path_m;
+  if (rec.backend) {
+    const BackendSummary& b = *rec.backend;
+    j["backend"] = {{"loop_candidates", b.loop_candidates}, {"loops_accepted", b.loops_accepted},
+                    {"loops_removed", b.loops_removed},     {"joins", b.joins},
+                    {"pieces", b.pieces},                   {"local_edges", b.local_edges},
+                    {"optimizations", b.optimizations},     {"optimizer", b.optimizer},
+                    {"seconds", b.seconds},                 {"bytes_per_keyframe", b.bytes_per_keyframe},
+                    {"graph_bytes", b.graph_bytes}};
+    if (b.odometry_ate) j["backend"]["odometry_ate"] = ate_json(*b.odometry_ate);
+  }
+  if (rec.model) {
+    const ModelSummary& m = *rec.model;
+    j["model"] = {{"kind", m.kind},           {"voxel_m", m.voxel_m},         {"truncation_m", m.truncation_m},
+                  {"keyframes", m.keyframes}, {"vertices", m.vertices},       {"triangles", m.triangles},
+                  {"blocks", m.blocks},       {"memory_bytes", m.memory_bytes}, {"integrate_s", m.integrate_s},
+                  {"extract_s", m.extract_s}};
+  }
   return j.dump(2) + '\n';
 }
 
@@ -535,6 +606,21 @@ void write_run_record(const std::string& dir_name, const RunRecord& rec) {
       out << kMatrixHeader << '\n';
       for (const auto& m : *rec.matrix) out << m.from << ',' << m.to << ',' << m.inliers << '\n';
     });
+  if (rec.odometry)
+    write_file(dir / "odometry.tum", [&](std::ostream& out) {
+      out << "# ifs run: the front-end's keyframe poses T_world_camera, before the back-end\n"
+             "# timestamp tx ty tz qx qy qz qw\n";
+      write_tum(out, *rec.odometry);
+    });
+  if (rec.loops)
+    write_file(dir / "loops.csv", [&](std::ostream& out) {
+      out << kLoopsHeader << '\n';
+      for (const auto& l : *rec.loops)
+        out << l.from << ',' << l.to << ',' << l.source << ',' << std::setprecision(4) << l.score << ',' << l.inliers
+            << ',' << l.overlap << ',' << int(l.accepted) << ',' << int(l.join) << ',' << int(l.removed) << ','
+            << l.reason << '\n';
+    });
+  if (rec.graph) write_g2o((dir / "graph.g2o").string(), *rec.graph);
   write_file(dir / "run.json", [&](std::ostream& out) { out << run_json; });
 }
 
@@ -550,6 +636,27 @@ RunRecord read_run_record(const std::string& dir_name) {
     rec.matrix.emplace();
     read_csv(dir / "matrix.csv", kMatrixHeader,
              [&](const Row& r) { rec.matrix->push_back(matrix_row_of(r)); });
+  }
+  if (fs::exists(dir / "odometry.tum")) {
+    std::ifstream in = open_for_reading(dir / "odometry.tum");
+    rec.odometry = read_tum(in, (dir / "odometry.tum").string());
+  }
+  if (fs::exists(dir / "loops.csv")) {
+    rec.loops.emplace();
+    read_csv(dir / "loops.csv", kLoopsHeader, [&](const Row& r) {
+      LoopRow l;
+      l.from = r.index(0);
+      l.to = r.index(1);
+      l.source = r.text(2);
+      l.score = r.real(3);
+      l.inliers = r.signed_int(4);
+      l.overlap = r.real(5);
+      l.accepted = r.flag(6);
+      l.join = r.flag(7);
+      l.removed = r.flag(8);
+      l.reason = r.text(9);
+      rec.loops->push_back(std::move(l));
+    });
   }
   return rec;
 }

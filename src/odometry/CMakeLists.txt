@@ -14,3 +14,8 @@ if(IFS_HAVE_OPENNI2)
 endif()
 target_compile_features(ifs_odometry PUBLIC cxx_std_17)
 ifs_target_warnings(ifs_odometry)
+if(IFS_HAVE_CERES)
+  # The back-end's pose-graph optimiser (without it the graph is built but not optimised).
+  target_link_libraries(ifs_odometry PRIVATE ifs_ceres)
+  target_compile_definitions(ifs_odometry PRIVATE IFS_HAVE_CERES=1)
+endif()

@@ -63,7 +63,15 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"guided_trigger_inliers", c.guided.trigger_inliers},
                             {"guided_radius_m", c.guided.radius_m},
                             {"guided_radius_per_m", c.guided.radius_per_m},
-                            {"dense_fallback", c.dense_fallback}};
+                            {"dense_fallback", c.dense_fallback},
+                            {"backend_loops", c.backend.loops},
+                            {"backend_rejoin", c.backend.rejoin},
+                            {"backend_optimize", c.backend.optimize},
+                            {"backend_local_edges", c.backend.local_edges},
+                            {"loop_every", c.backend.loop_every},
+                            {"loop_min_inliers", c.backend.verify.min_inliers},
+                            {"model", c.map ? c.model : std::string("none")},
+                            {"mesh_voxel_m", c.mesh_voxel_m}};
   return j.dump();
 }
 

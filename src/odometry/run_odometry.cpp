@@ -1,26 +1,134 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// run_odometry: every frame of a source through make_pipeline(config), with the map and the full matrix.
+// run_odometry: every frame of a source through make_pipeline(config), then the mapping
+// back-end (config.backend), the map and the full matrix.
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <memory>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include <ifs/odometry/odometry.hpp>
+#ifdef IFS_HAVE_CERES
+#include <ifs/ceres/pose_graph_optimizer.hpp>
+#endif
 
 namespace ifs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+KeyframeGraph<FrameData>::Optimize make_optimizer() {
+#ifdef IFS_HAVE_CERES
+  return [](PoseGraph& g) { return optimize_pose_graph_calibrated(g).removed_edges; };
+#else
+  return {};
+#endif
+}
+
+std::size_t feature_bytes(const FrameData& f) {
+  std::size_t b = f.keypoints.capacity() * sizeof(Eigen::Vector2f) + f.points.capacity() * sizeof(Eigen::Vector3d) +
+                  f.descriptors.bytes.capacity() + f.descriptors.floats.capacity() * sizeof(float);
+  // The prepared cloud (made on first use by dense estimators): points, normals or
+  // covariances, and its KD-tree (an index per point, about 16 bytes).
+  if (const PreparedCloud* c = f.cloud ? f.cloud.get() : (f.lazy_cloud ? f.lazy_cloud->cloud.get() : nullptr)) {
+    const PointCloud& pc = c->cloud();
+    b += pc.points.capacity() * sizeof(Eigen::Vector3d) + pc.normals.capacity() * sizeof(Eigen::Vector3d) +
+         pc.covariances.capacity() * sizeof(Eigen::Matrix3d) + pc.size() * 16;
+  }
+  return b;
+}
+
+// The 2nd and 98th percentiles of the valid depths of `frames` (every 8th pixel).
+std::pair<double, double> depth_range(const std::vector<Frame>& frames) {
+  std::vector<float> z;
+  for (const Frame& f : frames) {
+    if (f.depth.empty()) continue;
+    for (int v = 0; v < f.depth.height(); v += 8)
+      for (int u = 0; u < f.depth.width(); u += 8)
+        if (const float d = f.depth.at_m(u, v); d > 0.0f) z.push_back(d);
+  }
+  if (z.size() < 50) return {0.3, 4.0};
+  std::sort(z.begin(), z.end());
+  return {z[z.size() * 2 / 100], z[z.size() * 98 / 100]};
+}
+
+// The mesh model: the keyframes integrated into a TSDF at their final poses.
+void make_mesh(OdometryRun& rec, const PipelineConfig& config, const std::vector<Frame>& frames,
+               const std::vector<Pose>& poses) {
+  const auto [lo, hi] = depth_range(frames);
+  TsdfSettings ts = TsdfSettings::for_depth_range(std::max(0.1, lo), std::max(lo + 0.1, hi));
+  ts.voxel_m = config.mesh_voxel_m > 0.0 ? config.mesh_voxel_m : std::max(ts.voxel_m, config.mesh_min_voxel_m);
+  ts.truncation_m = config.mesh_truncation_m > 0.0 ? config.mesh_truncation_m : std::max(ts.truncation_m, 4.0 * ts.voxel_m);
+  TsdfVolume volume(ts);
+  OdometryRun::MeshStats st;
+  st.voxel_m = ts.voxel_m;
+  st.truncation_m = ts.truncation_m;
+  auto t0 = Clock::now();
+  for (std::size_t i = 0; i < frames.size() && i < poses.size(); ++i)
+    if (!frames[i].depth.empty()) volume.integrate(frames[i], poses[i]), ++st.keyframes;
+  st.integrate_s = seconds_since(t0);
+  t0 = Clock::now();
+  rec.mesh = volume.extract_mesh();
+  st.extract_s = seconds_since(t0);
+  st.blocks = volume.block_count();
+  st.memory_bytes = volume.memory_bytes();
+  rec.mesh_stats = st;
+}
+
+}  // namespace
 
 OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const OdometryCallbacks& callbacks) {
   RuntimePipeline p = make_pipeline(config);
   OdometryRun rec;
-  if (config.map) rec.map.emplace(config.voxel_m);
+  const bool backend = config.backend_enabled();
+  const bool mesh = config.map && config.model == "mesh";
+  if (config.map && !mesh) {
+    if (config.model != "cloud") throw InvalidArgument("--model '" + config.model + "': expected mesh, cloud or none");
+    rec.map.emplace(config.voxel_m);
+  }
+
+  std::optional<KeyframeGraph<FrameData>> graph;
+  double backend_s = 0.0;
+  if (backend) {
+    rec.backend.emplace();
+    BackendSettings bs = config.backend;
+    KeyframeGraph<FrameData>::Optimize opt = make_optimizer();
+    rec.backend->optimizer_available = bool(opt);
+    if (!opt) bs.optimize = false;
+    KeyframeGraph<FrameData>::RegisterDense dense;
+    if (p.estimator.dense_available())
+      dense = [&p](const FrameData& o, const FrameData& c, const Pose& initial) { return p.estimator.estimate_dense(o, c, initial); };
+    graph.emplace(bs, [&p](const FrameData& o, const FrameData& c) { return p.register_features(o, c); }, std::move(dense),
+                  std::move(opt));
+  }
+  // The features of the frames still in the pipeline, for the keyframes the back-end keeps.
+  std::deque<std::shared_ptr<const FrameData>> recent;
+  std::vector<Frame> keyframe_frames;  // with the back-end: fused into the map at the optimised poses
 
   auto take = [&](StepOutput&& o) {
     if (callbacks.step) callbacks.step(o);
     for (auto& k : o.keyframes) {
-      if (rec.map) rec.map->add(k.frame, k.T_world_camera);
-      rec.trajectory.push_back(k.frame.timestamp_s, k.T_world_camera);
+      if (graph) {
+        const auto t0 = Clock::now();
+        std::shared_ptr<const FrameData> f;
+        for (const auto& r : recent)
+          if (r->frame_index == k.frame.index) f = r;
+        if (!f) f = p.store.add(k.frame);  // (never: keyframes leave the pipeline within its buffer)
+        rec.backend->odometry.push_back(k.frame.timestamp_s, k.T_world_camera);
+        graph->add(k, f);
+        rec.backend->keyframe_bytes += feature_bytes(*f);
+        backend_s += seconds_since(t0);
+        if (rec.map || mesh) keyframe_frames.push_back(k.frame);
+      } else {
+        if (rec.map) rec.map->add(k.frame, k.T_world_camera);
+        if (mesh) keyframe_frames.push_back(k.frame);
+        rec.trajectory.push_back(k.frame.timestamp_s, k.T_world_camera);
+      }
       k.frame.color = {};  // the pixels are fused: keep the record small
       k.frame.depth = {};
       k.frame.storage.reset();
@@ -34,31 +142,63 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
   // full_matrix: every frame registered to each of the N before it (for the histogram
   // pictures), outside the pipeline's own bookkeeping. The store extracts each frame once; the
   // pipeline's push() below finds the features already there.
-  std::deque<std::shared_ptr<const FrameData>> recent;
-  auto full_matrix_row = [&](const Frame& f) {
-    const auto feats = p.store.add(f);
-    for (const auto& prev : recent)
+  std::deque<std::shared_ptr<const FrameData>> matrix_recent;
+  auto full_matrix_row = [&](const std::shared_ptr<const FrameData>& feats) {
+    for (const auto& prev : matrix_recent)
       rec.matrix.push_back({int(prev->frame_index), int(feats->frame_index), p.register_features(*prev, *feats).inliers});
-    recent.push_back(feats);
-    if (recent.size() > config.window) recent.pop_front();
+    matrix_recent.push_back(feats);
+    if (matrix_recent.size() > config.window) matrix_recent.pop_front();
   };
+  const std::size_t keep = (p.settings.max_buffer ? p.settings.max_buffer : 4 * p.settings.window_size) + 2;
 
-  using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
+  double features_s = 0.0;
   const std::optional<std::size_t> total = src.size();
   while (true) {
     const auto t0 = Clock::now();
     std::optional<Frame> f = src.next();
-    rec.decode_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    rec.decode_s += seconds_since(t0);
     if (!f) break;
-    if (config.full_matrix) full_matrix_row(*f);
+    if (config.full_matrix || graph) {
+      const auto tf = Clock::now();
+      auto feats = p.store.add(*f);
+      features_s += seconds_since(tf);  // extracted here, found by push(): counted as push() would
+      if (config.full_matrix) full_matrix_row(feats);
+      if (graph) {
+        recent.push_back(std::move(feats));
+        if (recent.size() > keep) recent.pop_front();
+      }
+    }
     take(p.push(std::move(*f)));
     ++rec.frames_read;
     if (callbacks.progress) callbacks.progress(rec.frames_read, total);
   }
   take(p.finish());
-  rec.total_s = std::chrono::duration<double>(Clock::now() - start).count();
+  if (graph) {
+    const auto t0 = Clock::now();
+    graph->finish();
+    BackendRun& b = *rec.backend;
+    b.graph = graph->graph();
+    b.candidates = graph->candidates();
+    b.piece_of_keyframe = graph->pieces();
+    b.pieces = graph->piece_count();
+    b.optimizations = graph->optimizations();
+    b.graph_bytes = graph->memory_bytes();
+    for (const auto& n : b.graph.nodes) rec.trajectory.push_back(n.timestamp_s, n.T_world_camera);
+    if (rec.map)
+      for (std::size_t i = 0; i < keyframe_frames.size() && i < b.graph.nodes.size(); ++i)
+        rec.map->add(keyframe_frames[i], b.graph.nodes[i].T_world_camera);
+    b.seconds = backend_s + seconds_since(t0);
+  }
+  if (mesh) {
+    std::vector<Pose> poses;
+    for (const auto& kp : rec.trajectory) poses.push_back(kp.T_world_camera);
+    make_mesh(rec, config, keyframe_frames, poses);
+  }
+  keyframe_frames.clear();
+  rec.total_s = seconds_since(start);
   rec.stages = p.times();
+  rec.stages.features_s += features_s;
   return rec;
 }
 

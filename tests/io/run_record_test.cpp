@@ -56,9 +56,9 @@ RunRecord known_record() {
   r.trajectory.push_back(0.0, Pose::Identity());
   r.trajectory.push_back(0.125, pose(0.5, -0.25, 1.0, Eigen::Quaterniond(h, 0, 0, h)));
   r.trajectory.push_back(0.375, pose(1.0, 0.125, 2.0, Eigen::Quaterniond(0, 1, 0, 0)));
-  r.keyframes = {{0, 0.0, 0, 0, 0.0, "start", std::nullopt, std::nullopt},
-                 {4, 0.125, 0, 30, 0.0125, "ransac", 0, 0.025},
-                 {10, 0.375, 1, 0, 0.0, "start", std::nullopt, std::nullopt}};
+  r.keyframes = {{0, 0.0, 0, 0, 0.0, "start", std::nullopt, std::nullopt, std::nullopt},
+                 {4, 0.125, 0, 30, 0.0125, "ransac", 0, 0.025, 0},
+                 {10, 0.375, 1, 0, 0.0, "start", std::nullopt, std::nullopt, 0}};
   // Out of order: frames.csv is sorted by frame index.
   r.frames = {{2, 0.0625, 40, true, false, 12.5, 300, 0},
               {0, 0.0, -1, false, true, 101.25, 500, 0},
@@ -121,10 +121,10 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
             "0.125000 0.500000000 -0.250000000 1.000000000 0.000000000 0.000000000 0.707106781 0.707106781\n"
             "0.375000 1.000000000 0.125000000 2.000000000 1.000000000 0.000000000 0.000000000 0.000000000\n");
   EXPECT_EQ(slurp(dir / "keyframes.txt"),
-            "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m\n"
-            "0 0.000000 0 0 0.000000 start - -\n"
-            "4 0.125000 0 30 0.012500 ransac 0 0.0250\n"
-            "10 0.375000 1 0 0.000000 start - -\n");
+            "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m piece\n"
+            "0 0.000000 0 0 0.000000 start - - -\n"
+            "4 0.125000 0 30 0.012500 ransac 0 0.0250 0\n"
+            "10 0.375000 1 0 0.000000 start - - 0\n");
   EXPECT_EQ(slurp(dir / "frames.csv"),
             "index,timestamp,inliers,valid,selected,sharpness,features,segment\n"
             "0,0.000000,-1,0,1,101.250,500,0\n"
@@ -170,7 +170,7 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
     "selector": "ifs",
     "window": 30
   },
-  "schema_version": 1,
+  "schema_version": 2,
   "segments": [
     {
       "first_frame": 0,
@@ -279,13 +279,85 @@ TEST(RunRecordIo, OptionalPartsStayAbsent) {
   EXPECT_FALSE(back.ground_truth_path_m);
 }
 
+TEST(RunRecordIo, TheBackEndsFilesRoundTrip) {
+  RunRecord r = known_record();
+  r.odometry = r.trajectory;
+  r.odometry->push_back(0.5, Pose::Identity());
+  r.loops = std::vector<LoopRow>{{10, 0, "proximity", 0.75, 40, 0.5, true, false, false, ""},
+                                 {10, 4, "rejoin-last", 0.0, 12, -1.0, false, true, false, "too few inliers"}};
+  BackendSummary b;
+  b.loop_candidates = 2;
+  b.loops_accepted = 1;
+  b.joins = 0;
+  b.pieces = 2;
+  b.local_edges = 5;
+  b.optimizations = 1;
+  b.optimizer = true;
+  b.seconds = 0.25;
+  b.bytes_per_keyframe = 123456;
+  b.graph_bytes = 789;
+  b.odometry_ate = AteSummary{0.02, 0.015, 0.0125, 0.05, 3, "se3"};
+  r.backend = b;
+  PoseGraph g;
+  g.nodes.resize(2);
+  g.nodes[1].T_world_camera.translation() << 1, 0, 0;
+  g.nodes[1].frame_index = 4;
+  PoseGraphEdge e;
+  e.from = 0;
+  e.to = 1;
+  e.T_from_to = g.nodes[1].T_world_camera;
+  g.edges.push_back(e);
+  r.graph = g;
+  const fs::path dir = test::scratch("run_record_backend");
+  write_run_record(dir.string(), r);
+  for (const char* f : {"odometry.tum", "loops.csv", "graph.g2o"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_EQ(slurp(dir / "loops.csv"),
+            "from,to,source,score,inliers,overlap,accepted,join,removed,reason\n"
+            "10,0,proximity,0.75,40,0.5,1,0,0,\n"
+            "10,4,rejoin-last,0,12,-1,0,1,0,too few inliers\n");
+  const RunRecord back = read_run_record(dir.string());
+  ASSERT_TRUE(back.odometry);
+  EXPECT_EQ(back.odometry->size(), 4u);
+  ASSERT_TRUE(back.loops);
+  ASSERT_EQ(back.loops->size(), 2u);
+  EXPECT_EQ((*back.loops)[1].reason, "too few inliers");
+  EXPECT_TRUE((*back.loops)[1].join);
+  EXPECT_EQ((*back.loops)[0].inliers, 40);
+  ASSERT_TRUE(back.backend);
+  EXPECT_EQ(back.backend->pieces, 2u);
+  EXPECT_EQ(back.backend->bytes_per_keyframe, 123456u);
+  EXPECT_TRUE(back.backend->optimizer);
+  ASSERT_TRUE(back.backend->odometry_ate);
+  EXPECT_DOUBLE_EQ(back.backend->odometry_ate->rmse_m, 0.02);
+  // A record without the back-end writes none of its files.
+  const fs::path plain = test::scratch("run_record_no_backend");
+  write_run_record(plain.string(), known_record());
+  for (const char* f : {"odometry.tum", "loops.csv", "graph.g2o"}) EXPECT_FALSE(fs::exists(plain / f)) << f;
+  EXPECT_FALSE(read_run_record(plain.string()).backend);
+}
+
+TEST(RunRecordIo, KeyframesOfSchemaOneWithoutThePieceColumnStillRead) {
+  const fs::path dir = test::scratch("run_record_schema1_keyframes");
+  write_run_record(dir.string(), known_record());
+  {
+    std::ofstream out(dir / "keyframes.txt");
+    out << "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m\n"
+           "0 0.000000 0 0 0.000000 start - -\n"
+           "4 0.125000 0 30 0.012500 ransac 0 0.0250\n";
+  }
+  const RunRecord back = read_run_record(dir.string());
+  ASSERT_EQ(back.keyframes.size(), 2u);
+  EXPECT_FALSE(back.keyframes[1].piece);
+  EXPECT_EQ(back.keyframes[1].sigma_m, std::optional<double>(0.025));
+}
+
 TEST(RunRecordIo, SummaryDerivesSegmentsCountsAndFractions) {
   RunRecord r;
   for (std::size_t f = 0; f <= 12; ++f) r.frames.push_back({f, f / 30.0, 10, true, false, 1.0, 100, 0});
-  r.keyframes = {{0, 0.0, 0, 0, 0, "start", {}, {}},
-                 {4, 0.1, 0, 20, 0, "ransac", 0, {}},
-                 {10, 0.3, 1, 0, 0, "start", {}, {}},
-                 {12, 0.4, 1, 20, 0, "ransac", 10, {}}};
+  r.keyframes = {{0, 0.0, 0, 0, 0, "start", {}, {}, {}},
+                 {4, 0.1, 0, 20, 0, "ransac", 0, {}, {}},
+                 {10, 0.3, 1, 0, 0, "start", {}, {}, {}},
+                 {12, 0.4, 1, 20, 0, "ransac", 10, {}, {}}};
   r.breaks = {{4, 1}};
   r.windows.resize(5);
   r.frames_read = 13;
@@ -363,22 +435,22 @@ TEST(RunRecordIo, GroundTruthGivesTheAteAndThePath) {
 TEST(RunRecordIo, RunJsonWithoutSchemaVersionReadsAsZero) {
   const fs::path dir = test::scratch("run_record_v0");
   write_run_record(dir.string(), known_record());
-  edit(dir / "run.json", "  \"schema_version\": 1,\n", "");
+  edit(dir / "run.json", "  \"schema_version\": 2,\n", "");
   const RunRecord back = read_run_record(dir.string());
   EXPECT_EQ(back.schema_version, 0);
   EXPECT_EQ(back.summary.counts.keyframes, 3u);
 }
 
 TEST(RunRecordIo, ANewerSchemaVersionIsRefused) {
-  const fs::path dir = test::scratch("run_record_v2");
+  const fs::path dir = test::scratch("run_record_v3");
   write_run_record(dir.string(), known_record());
-  edit(dir / "run.json", "\"schema_version\": 1", "\"schema_version\": 2");
+  edit(dir / "run.json", "\"schema_version\": 2", "\"schema_version\": 3");
   try {
     read_run_record(dir.string());
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), (dir / "run.json").string());
-    EXPECT_NE(e.message().find("schema_version 2"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("schema_version 3"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("newer"), std::string::npos) << e.what();
   }
 }
@@ -409,10 +481,10 @@ TEST(RunRecordIo, MalformedFilesNameTheFileAndTheLine) {
   EXPECT_EQ(e.line(), 1u);
 
   e = read_error("keyframes",
-                 [](const fs::path& d) { edit(d / "keyframes.txt", " ransac 0 0.0250\n", " ransac 0\n"); });
+                 [](const fs::path& d) { edit(d / "keyframes.txt", " ransac 0 0.0250 0\n", " ransac\n"); });
   EXPECT_EQ(fs::path(e.path()).filename().string(), "keyframes.txt");
   EXPECT_EQ(e.line(), 3u);
-  EXPECT_EQ(e.message(), "expected 8 fields, found 7");
+  EXPECT_EQ(e.message(), "expected 9 fields, found 6");
 
   e = read_error("windows", [](const fs::path& d) { edit(d / "windows.csv", "4@2:", "9@2:"); });
   EXPECT_EQ(fs::path(e.path()).filename().string(), "windows.csv");

@@ -123,10 +123,13 @@ TEST(RunOdometry, DefaultsEqualTheTypedPipelineOnRealFrames) {
   };
   while (auto f = src2->next()) take(typed.push(std::move(*f)));
   take(typed.finish());
-  ASSERT_EQ(t.size(), run.trajectory.size());
+  // The front-end's poses (the back-end's optimised ones are run.trajectory).
+  ASSERT_TRUE(run.backend);
+  const Trajectory& odometry = run.backend->odometry;
+  ASSERT_EQ(t.size(), odometry.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
-    EXPECT_EQ(t[i].timestamp_s, run.trajectory[i].timestamp_s);
-    EXPECT_TRUE(t[i].T_world_camera.matrix() == run.trajectory[i].T_world_camera.matrix()) << "keyframe " << i;
+    EXPECT_EQ(t[i].timestamp_s, odometry[i].timestamp_s);
+    EXPECT_TRUE(t[i].T_world_camera.matrix() == odometry[i].T_world_camera.matrix()) << "keyframe " << i;
   }
   EXPECT_EQ(typed.times().registrations, run.stages.registrations);
 }

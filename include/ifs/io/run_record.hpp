@@ -11,13 +11,14 @@
 #include <vector>
 
 #include <ifs/core/trajectory.hpp>
+#include <ifs/mapping/pose_graph.hpp>
 #include <ifs/pipeline/records.hpp>
 
 namespace ifs {
 
 /// The run.json "schema_version" this library writes and the newest it reads. A run.json
 /// without the key (written before the schema) reads as version 0: the same files.
-inline constexpr int kRunSchemaVersion = 1;
+inline constexpr int kRunSchemaVersion = 2;  // 2: the back-end's files, keyframes.txt's piece
 
 /// One line of keyframes.txt.
 struct KeyframeRow {
@@ -35,6 +36,9 @@ struct KeyframeRow {
   /// [m] (RigidResult::sigma; for a refined step, the features' own); unset ("-") where the
   /// estimator gives none (dense results) or at a segment start.
   std::optional<double> sigma_m;
+  /// The piece (the keyframes connected in the back-end's graph, after re-joining) it belongs
+  /// to; unset ("-") when no back-end ran: the segment is the piece then.
+  std::optional<int> piece;
 };
 
 /// A keyframe event as its keyframes.txt line.
@@ -54,6 +58,20 @@ inline KeyframeRow keyframe_row(const KeyframeEvent& k) {
   if (!k.segment_start && std::isfinite(k.registration.sigma.translation_m)) r.sigma_m = k.registration.sigma.translation_m;
   return r;
 }
+
+/// One row of loops.csv: a loop or join candidate of the back-end and what became of it.
+struct LoopRow {
+  std::size_t from = 0;  ///< the query keyframe's frame index
+  std::size_t to = 0;    ///< the earlier keyframe's
+  std::string source;    ///< proximity | appearance | rejoin-last | rejoin-appearance
+  double score = 0.0;
+  int inliers = 0;
+  double overlap = -1.0;  ///< -1: no dense refinement
+  bool accepted = false;
+  bool join = false;
+  bool removed = false;   ///< accepted, then removed by the optimiser's consistency check
+  std::string reason;     ///< why it was rejected ("" when accepted)
+};
 
 /// One row of matrix.csv (`ifs run --full-matrix`): frame `to` registered to frame `from`.
 struct MatrixRow {
@@ -101,6 +119,36 @@ struct AteSummary {
   std::string alignment = "se3";
 };
 
+/// run.json's "backend": what the mapping back-end did.
+struct BackendSummary {
+  std::size_t loop_candidates = 0;
+  std::size_t loops_accepted = 0;   ///< kept loop edges (accepted, not removed)
+  std::size_t loops_removed = 0;    ///< by the optimiser's consistency check
+  std::size_t joins = 0;            ///< segments re-joined
+  std::size_t pieces = 0;           ///< connected pieces after re-joining
+  std::size_t local_edges = 0;
+  std::size_t optimizations = 0;
+  bool optimizer = false;           ///< built with the pose-graph optimiser (ifs::ceres)
+  double seconds = 0.0;             ///< the back-end's own time
+  std::size_t bytes_per_keyframe = 0;  ///< features and cloud kept per keyframe, on average
+  std::size_t graph_bytes = 0;
+  std::optional<AteSummary> odometry_ate;  ///< odometry.tum against the ground truth
+};
+
+/// run.json's "model": the mesh model (mesh.ply) and what it cost.
+struct ModelSummary {
+  std::string kind = "mesh";
+  double voxel_m = 0.0;
+  double truncation_m = 0.0;
+  std::size_t keyframes = 0;  ///< integrated
+  std::size_t vertices = 0;
+  std::size_t triangles = 0;
+  std::size_t blocks = 0;
+  std::size_t memory_bytes = 0;  ///< of the TSDF volume
+  double integrate_s = 0.0;
+  double extract_s = 0.0;
+};
+
 /// Everything one `ifs run` writes into its output folder but map.ply: trajectory.tum,
 /// keyframes.txt, frames.csv, windows.csv, matrix.csv (with --full-matrix) and run.json.
 /// A run fills the raw fields; write_run_record derives the rest (summarize_run).
@@ -124,6 +172,12 @@ struct RunRecord {
   double peak_rss_mb = 0.0;
   std::optional<AteSummary> ate;              ///< set by evaluate_against_ground_truth when it aligns
   std::optional<double> ground_truth_path_m;  ///< set by evaluate_against_ground_truth
+  // ---- the back-end, when it ran: odometry.tum, loops.csv, graph.g2o and run.json's "backend"
+  std::optional<Trajectory> odometry;          ///< the front-end's keyframe poses
+  std::optional<std::vector<LoopRow>> loops;
+  std::optional<BackendSummary> backend;
+  std::optional<PoseGraph> graph;              ///< written as graph.g2o; not read back
+  std::optional<ModelSummary> model;           ///< the mesh model (mesh.ply is written by the caller)
 
   // ---- derived: write_run_record writes summarize_run(record), whatever this holds;
   // read_run_record reads it from run.json as written.
@@ -135,7 +189,8 @@ struct RunRecord {
 RunSummary summarize_run(const RunRecord& rec);
 
 /// With a non-empty ground truth: ground_truth_path_m, and the ATE of the trajectory (TUM
-/// association within 0.02 s, SE(3)) when at least 3 keyframes associate. Nothing otherwise.
+/// association within 0.02 s, SE(3)) when at least 3 keyframes associate (and of the odometry,
+/// backend->odometry_ate, when the record has both). Nothing otherwise.
 void evaluate_against_ground_truth(RunRecord& rec, const Trajectory& gt);
 
 /// The text write_run_record writes as run.json. Throws InvalidArgument when parameters_json

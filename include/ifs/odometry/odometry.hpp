@@ -12,6 +12,9 @@
 #include <vector>
 
 #include <ifs/core/trajectory.hpp>
+#include <ifs/mapping/keyframe_graph.hpp>
+#include <ifs/mapping/pose_graph.hpp>
+#include <ifs/mapping/tsdf.hpp>
 #include <ifs/pipeline/any.hpp>
 #include <ifs/pipeline/config.hpp>
 #include <ifs/pipeline/frame_source.hpp>
@@ -38,15 +41,37 @@ struct OdometryCallbacks {
   std::function<void(const StepOutput&)> step;
 };
 
+/// What the mapping back-end did (config.backend_enabled()).
+struct BackendRun {
+  Trajectory odometry;                     ///< the front-end's keyframe poses, before the back-end
+  PoseGraph graph;                         ///< optimised
+  std::vector<LoopCandidate> candidates;   ///< every loop and join candidate (loops.csv)
+  std::vector<int> piece_of_keyframe;      ///< the piece of each keyframe (connected after re-joining)
+  std::size_t pieces = 0;
+  std::size_t optimizations = 0;
+  bool optimizer_available = false;        ///< built with ifs::ceres
+  double seconds = 0.0;                    ///< the back-end's own time (registrations and optimisation)
+  std::size_t graph_bytes = 0;             ///< nodes, edges, appearance index
+  std::size_t keyframe_bytes = 0;          ///< the keyframes' features and clouds the graph keeps
+};
+
 /// Everything a run produced.
 struct OdometryRun {
-  Trajectory trajectory;                   ///< keyframe poses T_world_camera
+  Trajectory trajectory;                   ///< keyframe poses T_world_camera (after the back-end, when it ran)
   std::vector<KeyframeEvent> keyframes;    ///< without pixels
   std::vector<FrameRecord> frames;         ///< in the order they left the pipeline
   std::vector<WindowRecord> windows;
   std::vector<TrackingBreak> breaks;
   std::vector<std::array<int, 3>> matrix;  ///< config.full_matrix: from, to, inliers
-  std::optional<VoxelMap> map;             ///< config.map: the fused keyframes
+  std::optional<VoxelMap> map;             ///< config.map, model "cloud": the fused keyframes
+  std::optional<TriangleMesh> mesh;        ///< config.map, model "mesh"
+  struct MeshStats {
+    double voxel_m = 0.0, truncation_m = 0.0;
+    std::size_t blocks = 0, memory_bytes = 0, keyframes = 0;
+    double integrate_s = 0.0, extract_s = 0.0;
+  };
+  std::optional<MeshStats> mesh_stats;
+  std::optional<BackendRun> backend;       ///< config.backend_enabled()
   StageTimes stages;
   double decode_s = 0.0;                   ///< reading and decoding frames
   double total_s = 0.0;

@@ -9,6 +9,7 @@
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/feature_settings.hpp>
+#include <ifs/mapping/backend_settings.hpp>
 #include <ifs/pipeline/records.hpp>
 #include <ifs/pipeline/selectors.hpp>
 #include <ifs/registration/brute_force_matcher.hpp>
@@ -81,9 +82,23 @@ struct PipelineConfig {
   /// Registrations turning faster than this [deg/s] are invalid
   /// (PipelineSettings::max_rotation_rate_dps; 0: off).
   double max_rotation_rate_dps = PipelineSettings{}.max_rotation_rate_dps;
+  /// The mapping back-end (mapping/keyframe_graph.hpp): local edges, loop closure, re-joining
+  /// of broken segments and pose-graph optimisation. `backend.loops`, `backend.rejoin` and
+  /// `backend.optimize` false together: odometry alone.
+  BackendSettings backend;
+  bool backend_enabled() const { return backend.loops || backend.rejoin || backend.optimize || backend.local_edges > 0; }
   // Outputs.
-  bool map = true;        ///< fuse the keyframes into a voxel map
-  double voxel_m = 0.02;  ///< its voxel size
+  bool map = true;        ///< build a model of the scene from the keyframes (false: none)
+  /// The model: "mesh" (a TSDF of the keyframes at their final poses, marching cubes to a
+  /// coloured triangle mesh: mesh.ply) or "cloud" (a voxel point cloud: map.ply).
+  std::string model = "mesh";
+  double voxel_m = 0.02;  ///< the cloud's voxel size
+  /// The mesh's TSDF voxel and truncation [m]; 0: chosen from the keyframes' depth range
+  /// (TsdfSettings::for_depth_range over their 2nd-98th percentile depths, voxel at least
+  /// mesh_min_voxel_m).
+  double mesh_voxel_m = 0.0;
+  double mesh_truncation_m = 0.0;
+  double mesh_min_voxel_m = 0.02;
   bool full_matrix = false;  ///< also register every frame to each of the N before it (matrix.csv)
   // The input.
   SourceConfig source;
@@ -92,7 +107,7 @@ struct PipelineConfig {
   PipelineSettings pipeline_settings() const {
     PipelineSettings ps;
     ps.window_size = window;
-    ps.keep_keyframe_pixels = map;
+    ps.keep_keyframe_pixels = map;  // either model needs them
     ps.backtrack = backtrack;
     ps.guided = guided;
     ps.dense_fallback = dense_fallback;
@@ -135,7 +150,8 @@ struct PipelineConfig {
 ///   "paper"    the configuration the papers' rows were measured with before the robust defaults
 ///              (ifs 0.1): OpenCV's ORB detector, RANSAC alone (no dense refinement or fallback),
 ///              no guided matching, no check of how well the inliers determine the motion nor of
-///              the rotation rate. Plans that reproduce the papers' tables name it, so their
+///              the rotation rate, and no back-end (odometry alone; the plans name the
+///              loop-closing rows' options themselves). Plans that reproduce the papers' tables name it, so their
 ///              rows do not move when the defaults change.
 /// Throws InvalidArgument naming the presets for any other name.
 inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
@@ -153,6 +169,8 @@ inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
     c.dense_fallback = false;
     c.max_sigma_m = 0.0;
     c.max_rotation_rate_dps = 0.0;
+    c.backend.loops = c.backend.rejoin = c.backend.optimize = false;
+    c.backend.local_edges = 0;
     return c;
   }
   throw InvalidArgument("--preset '" + name + "': expected default or paper");

@@ -169,6 +169,37 @@ inline double constraint_eigenvalue(const PointCloud& origin, const PointCloud& 
   return constraint_eigenvalues(origin, cand, pairs, T)(0);
 }
 
+/// The information matrix of an ICP result from its final pairs, in RigidResult::information's
+/// coordinates (left perturbation, rotation first): each pair's residual along the origin's
+/// surface normal (the point-to-point residual in full where the origin has neither normals nor
+/// covariances), with the axial depth noise of both points, sigma^2 = sigma(z_o)^2 + sigma(z_c)^2.
+/// The pairs of a cloud are not independent measurements (neighbouring points share the
+/// depth camera's correlated error), so the sum is divided by pairs / `independent_pairs` when
+/// there are more pairs than that: a cloud of any size counts as at most that many.
+inline Information6 icp_information(const PointCloud& origin, const PointCloud& cand, const std::vector<IcpPair>& pairs,
+                                    const Pose& T, const IcpSettings& s, double independent_pairs = 200.0) {
+  Information6 H = Information6::Zero();
+  for (const IcpPair& p : pairs) {
+    const Eigen::Vector3d q = T * cand.points[std::size_t(p.c)];
+    const Eigen::Vector3d& o = origin.points[std::size_t(p.o)];
+    const double so = depth_sigma_m(s, o.z()), sc = depth_sigma_m(s, cand.points[std::size_t(p.c)].z());
+    const double w = 1.0 / (so * so + sc * sc);
+    if (origin.has_normals() || origin.has_covariances()) {
+      const Eigen::Vector3d n = origin.has_normals() ? Eigen::Vector3d(origin.normals[std::size_t(p.o)])
+                                                     : covariance_normal(origin.covariances[std::size_t(p.o)]);
+      Eigen::Matrix<double, 6, 1> J;
+      J << q.cross(n), n;
+      H.noalias() += w * J * J.transpose();
+    } else {
+      Eigen::Matrix<double, 3, 6> J;
+      J << -skew(q), Eigen::Matrix3d::Identity();
+      H.noalias() += w * J.transpose() * J;
+    }
+  }
+  if (double(pairs.size()) > independent_pairs) H *= independent_pairs / double(pairs.size());
+  return H;
+}
+
 /// The shared ICP loop. `step(pairs, T)` returns the next estimate, or nullopt for degenerate
 /// geometry.
 template <class Index, class Step>
@@ -236,6 +267,7 @@ RigidResult run_icp(const PointCloud& origin, const Index& tree, const PointClou
     }
   }
   r.inlier_rmse_m = pairs.empty() ? 0.0 : std::sqrt(sse / double(pairs.size()));
+  r.information = icp_information(origin, cand, pairs, T, s);
   int degenerate = 0;
   if (origin.has_normals() && !pairs.empty()) {
     const Eigen::Matrix<double, 6, 1> ev = constraint_eigenvalues(origin, cand, pairs, T);

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 The ifs authors
+// The mapping back-end's settings (KeyframeGraph, AppearanceIndex): PipelineConfig holds them.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace ifs {
+
+struct AppearanceSettings {
+  int tables = 8;          ///< hash tables
+  int bits = 14;           ///< key bits per table (binary: sampled descriptor bits; float: hyperplanes)
+  std::uint64_t seed = 7;  ///< of the sampled bits and hyperplanes (deterministic)
+  /// A query descriptor near descriptors of more keyframes than this votes for none of them (a
+  /// descriptor common to everything, a plain wall's, says nothing about where one is).
+  std::size_t max_bucket_keyframes = 32;
+  /// Near: Hamming distance at most this [bits] (binary; ORB's true matches are mostly under
+  /// 50 of 256, unrelated pairs near 128), or L2 distance at most this ratio of the query's norm (float).
+  int max_hamming = 50;
+  float max_float_distance_ratio = 0.5f;
+};
+
+/// How a loop or join candidate is verified, beyond the registration's own validity.
+struct LoopVerification {
+  int min_inliers = 25;          ///< feature inliers (the front-end's steps need far fewer)
+  double max_sigma_m = 0.03;     ///< one-sigma position bound of the feature registration
+  /// Share of a 4x4 grid over the candidate's keypoints that its inliers occupy: a loop seen
+  /// through one corner of the image is not one.
+  double min_spread = 0.25;
+  /// Dense refinement from the feature estimate (when the estimator has one): its share of the
+  /// candidate's cloud with a partner in the other cloud, and how far it may move the estimate.
+  double min_overlap = 0.3;
+  double max_refine_m = 0.10;
+  double max_refine_deg = 3.0;
+  /// Temporal consistency: the keyframe before the query (in its segment) registered to the same
+  /// target must agree with the route through the query (odometry edge, then the loop); for a
+  /// segment's first keyframe, the query registered to the target's reference keyframe must
+  /// agree with the route through the target.
+  bool temporal = true;
+  /// A loop (not a join) may correct the graph's relative pose of its two keyframes by at most
+  /// drift_floor + max_drift_fraction x the path between them (and likewise in rotation): what
+  /// odometry can have drifted. The loops that 7-Scenes' ground truth confirms needed at most
+  /// 0.09 m and 4.4 deg over 1.7-4.8 m (2-5% of the path); a look-alike place needs the distance
+  /// to it (a corridor's next door: metres).
+  double drift_floor_m = 0.3;
+  double max_drift_fraction = 0.1;
+  double drift_floor_deg = 5.0;
+  double max_drift_deg_per_m = 2.0;
+  double consistency_m = 0.10;
+  double consistency_deg = 3.0;
+};
+
+struct BackendSettings {
+  /// Registrations to the previous k keyframes of the segment (besides the odometry edge's);
+  /// one that disagrees with the graph's estimate by more than the bounds is left out.
+  std::size_t local_edges = 3;
+  double local_max_m = 0.25;
+  double local_max_deg = 5.0;
+  bool loops = true;
+  /// Loop candidates are looked for at every `loop_every`-th keyframe (the seed: every 40th track node).
+  std::size_t loop_every = 1;
+  /// The most recent keyframes are never loop candidates (they are the local edges' business).
+  std::size_t exclude_recent = 10;
+  std::size_t appearance_candidates = 3;  ///< best appearance scores verified per query
+  /// Loops accepted per query keyframe at most (candidates after it are logged, not verified:
+  /// a second loop from the same keyframe adds little and each verification costs an ICP).
+  std::size_t max_loops_per_keyframe = 1;
+  double min_appearance_score = 0.02;     ///< votes per query descriptor
+  std::size_t proximity_candidates = 2;   ///< nearest keyframes by the pose estimate, verified per query
+  double proximity_m = 1.5;
+  double proximity_deg = 45.0;
+  LoopVerification verify;
+  /// After a tracking break, each keyframe of a segment not yet joined is tried against the last
+  /// `rejoin_last` keyframes of the segment before it, then by appearance over every other piece.
+  bool rejoin = true;
+  std::size_t rejoin_last = 6;
+  bool optimize = true;
+  /// Directions a registration leaves unobserved keep a weak constraint (information at least
+  /// this on every axis: one sigma of 1 m or 1 rad) so that the graph stays solvable.
+  double min_information = 1.0;
+  AppearanceSettings appearance;
+};
+
+}  // namespace ifs
