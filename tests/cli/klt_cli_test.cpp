@@ -49,7 +49,7 @@ TEST(KltCli, ModesAreSelectableAndABadOneIsRejected) {
                                 "--correspondence klt --klt-mode " + modes[i] + " --out " + q(out));
     ASSERT_EQ(r.exit_code, 0) << modes[i] << ": " << r.err;
     EXPECT_EQ(run_json(out)["parameters"]["klt_mode"], modes[i]);
-    traj[i] = slurp(out / "trajectory.tum");
+    traj[i] = slurp(out / "odometry.tum");  // the front-end's (the back-end registers keyframes afresh)
   }
   EXPECT_FALSE(traj[0].empty());
   EXPECT_EQ(traj[0], traj[1]);

@@ -55,11 +55,17 @@ TEST(RunCli, WritesEveryOutputOnARealRange) {
   for (const char* k : {"decode_s", "features_s", "matching_s", "ransac_s", "selection_s", "total_s"})
     EXPECT_TRUE(j["times"][k].is_number()) << k;
 
-  std::ifstream ply(out / "map.ply", std::ios::binary);
+  // The default model: the TSDF mesh.
+  std::ifstream ply(out / "mesh.ply", std::ios::binary);
   std::string magic;
   std::getline(ply, magic);
   EXPECT_EQ(magic, "ply");
-  EXPECT_GT(j["counts"]["map_points"], 1000);
+  EXPECT_GT(j["model"]["vertices"], 1000);
+  EXPECT_GT(j["model"]["triangles"], 1000);
+  EXPECT_FALSE(fs::exists(out / "map.ply"));
+  // The back-end's files.
+  for (const char* f : {"odometry.tum", "loops.csv", "graph.g2o"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_TRUE(j["backend"]["optimizer"].is_boolean());
 }
 
 TEST(RunCli, SameInputSameOutput) {
