@@ -68,6 +68,22 @@ TEST(RunCli, WritesEveryOutputOnARealRange) {
   EXPECT_TRUE(j["backend"]["optimizer"].is_boolean());
 }
 
+TEST(RunCli, TheModelIsSelectableAndTheBackEndCanBeTurnedOff) {
+  const fs::path cloud = scratch("run-model-cloud"), none = scratch("run-model-none");
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + " --last 29 --quiet --model cloud --out " + q(cloud)).exit_code, 0);
+  EXPECT_TRUE(fs::exists(cloud / "map.ply"));
+  EXPECT_FALSE(fs::exists(cloud / "mesh.ply"));
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + " --last 29 --quiet --model none --no-backend --out " + q(none)).exit_code,
+            0);
+  for (const char* f : {"map.ply", "mesh.ply", "odometry.tum", "loops.csv", "graph.g2o"})
+    EXPECT_FALSE(fs::exists(none / f)) << f;
+  std::ifstream js(none / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_FALSE(j.contains("backend"));
+  EXPECT_FALSE(j.contains("model"));
+  EXPECT_EQ(j["parameters"]["model"], "none");
+}
+
 TEST(RunCli, SameInputSameOutput) {
   const fs::path a = scratch("run-det-a"), b = scratch("run-det-b");
   const std::string args = " --last 39 --no-map --quiet --selector ifs";
