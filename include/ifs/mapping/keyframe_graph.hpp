@@ -91,7 +91,7 @@ class KeyframeGraph {
       n.T_world_camera = k.T_world_camera;  // a segment's start: placed where the front-end put it
     }
     graph_.nodes.push_back(n);
-    kf_.push_back({std::move(features), k.segment, ref});
+    kf_.push_back({std::move(features), ref});
     piece_.push_back(piece_.size());
     if (ref && k.registration.valid) {
       add_edge(*ref, id, k.registration, EdgeKind::kOdometry);
@@ -156,9 +156,10 @@ class KeyframeGraph {
  private:
   struct Keyframe {
     std::shared_ptr<const Features> features;
-    int segment = 0;
     std::optional<std::size_t> reference;  ///< the node it was registered to
   };
+
+  int segment_of(std::size_t node) const { return graph_.nodes[node].segment; }
 
   std::optional<std::size_t> node_of(std::size_t frame_index) const {
     for (std::size_t i = graph_.nodes.size(); i-- > 0;)
@@ -209,7 +210,7 @@ class KeyframeGraph {
   void add_local_edges(std::size_t id, std::size_t ref) {
     std::size_t added = 0;
     for (std::size_t j = id; j-- > 0 && added < s_.local_edges;) {
-      if (j == ref || kf_[j].segment != kf_[id].segment) continue;
+      if (j == ref || segment_of(j) != segment_of(id)) continue;
       if (find(j) != find(id)) continue;
       ++added;
       RigidResult r = reg_(*kf_[j].features, *kf_[id].features);
@@ -315,19 +316,22 @@ class KeyframeGraph {
 
   // A node whose piece holds no node of an earlier segment: its segment is not joined yet.
   bool joinable(std::size_t id) const {
-    if (kf_[id].segment == 0) return false;
-    for (std::size_t j = 0; j < id; ++j)
-      if (kf_[j].segment < kf_[id].segment && find(j) == find(id)) return false;
-    return std::any_of(kf_.begin(), kf_.begin() + std::ptrdiff_t(id),
-                       [&](const Keyframe& k) { return k.segment < kf_[id].segment; });
+    if (segment_of(id) == 0) return false;
+    bool earlier = false;
+    for (std::size_t j = 0; j < id; ++j) {
+      if (segment_of(j) >= segment_of(id)) continue;
+      if (find(j) == find(id)) return false;
+      earlier = true;
+    }
+    return earlier;
   }
 
   bool try_rejoin(std::size_t id) {
     std::vector<std::pair<std::size_t, std::string>> targets;
     // The last keyframes of the segment before, most recent first.
-    const int before = kf_[id].segment - 1;
+    const int before = segment_of(id) - 1;
     for (std::size_t j = id; j-- > 0 && targets.size() < s_.rejoin_last;)
-      if (kf_[j].segment == before) targets.emplace_back(j, "rejoin-last");
+      if (segment_of(j) == before) targets.emplace_back(j, "rejoin-last");
     std::vector<double> scores(targets.size(), 0.0);
     const std::size_t root = find(id);
     for (const auto& [j, score] : index_.query(kf_[id].features->descriptors, s_.appearance_candidates, [&](std::size_t j) {
