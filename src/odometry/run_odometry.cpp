@@ -123,12 +123,12 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
         graph->add(k, f);
         rec.backend->keyframe_bytes += feature_bytes(*f);
         backend_s += seconds_since(t0);
-        if (rec.map || mesh) keyframe_frames.push_back(k.frame);
       } else {
         if (rec.map) rec.map->add(k.frame, k.T_world_camera);
-        if (mesh) keyframe_frames.push_back(k.frame);
         rec.trajectory.push_back(k.frame.timestamp_s, k.T_world_camera);
       }
+      // Models made at the final poses keep the keyframes' pixels until then.
+      if (mesh || (graph && rec.map)) keyframe_frames.push_back(k.frame);
       k.frame.color = {};  // the pixels are fused: keep the record small
       k.frame.depth = {};
       k.frame.storage.reset();
