@@ -149,6 +149,7 @@ add_test(NAME package.add_subdirectory
          COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer/add_subdirectory
                  ${CMAKE_CURRENT_BINARY_DIR}/consumer-add_subdirectory
                  --build-generator ${CMAKE_GENERATOR} --build-makeprogram ${CMAKE_MAKE_PROGRAM}
+                 --build-target consumer_add_subdirectory
                  --build-options -DIFS_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=$<CONFIG>
                  --test-command consumer_add_subdirectory)
 
