@@ -278,6 +278,11 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--full-matrix", a->config.full_matrix,
                 "Also register every frame to each of the N before it: matrix.csv (slow; for histogram pictures)");
+  cmd->add_option("--threads", a->config.threads,
+                  "Threads (0: all cores; 1: one). With more, the back-end runs beside the front-end; the output is the "
+                  "same for any number")
+      ->capture_default_str()
+      ->check(CLI::Range(0u, 256u));
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   add_source_options(*cmd, a->config.source);
   cmd->callback([a] { run_run(*a); });

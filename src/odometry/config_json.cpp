@@ -52,6 +52,7 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"voxel_m", c.voxel_m},
                             {"map", c.map},
                             {"full_matrix", c.full_matrix},
+                            {"threads", c.threads},
                             {"estimator", c.estimator},
                             {"correspondence", c.correspondence},
                             {"klt_mode", c.klt_mode},

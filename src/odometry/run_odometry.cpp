@@ -4,9 +4,14 @@
 // back-end (config.backend), the map and the full matrix.
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <deque>
+#include <exception>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -43,6 +48,81 @@ std::size_t feature_bytes(const FrameData& f) {
   return b;
 }
 
+// Runs jobs in the order they are given: on a thread of its own when `threaded`, else at once
+// on the caller's. At most `capacity` jobs wait (push() blocks beyond that: memory stays
+// bounded when the jobs are slower than the frames). An exception thrown by a job is rethrown
+// by the next push() or by finish().
+template <class Job>
+class OrderedWorker {
+ public:
+  OrderedWorker(std::function<void(Job&)> run, bool threaded, std::size_t capacity)
+      : run_(std::move(run)), capacity_(std::max<std::size_t>(1, capacity)) {
+    if (threaded) thread_ = std::thread([this] { loop(); });
+  }
+  OrderedWorker(const OrderedWorker&) = delete;
+  OrderedWorker& operator=(const OrderedWorker&) = delete;
+  ~OrderedWorker() { stop(); }
+
+  void push(Job job) {
+    if (!thread_.joinable()) return run_(job);
+    std::unique_lock<std::mutex> lock(m_);
+    room_.wait(lock, [this] { return jobs_.size() < capacity_ || error_; });
+    if (error_) std::rethrow_exception(error_);
+    jobs_.push_back(std::move(job));
+    ready_.notify_one();
+  }
+  /// Waits for every job; rethrows the first exception a job threw.
+  void finish() {
+    stop();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void loop() {
+    while (true) {
+      std::unique_lock<std::mutex> lock(m_);
+      ready_.wait(lock, [this] { return !jobs_.empty() || closed_; });
+      if (jobs_.empty()) return;
+      Job job = std::move(jobs_.front());
+      lock.unlock();
+      try {
+        run_(job);
+      } catch (...) {
+        lock.lock();
+        error_ = std::current_exception();
+        jobs_.clear();
+        room_.notify_all();
+        return;
+      }
+      lock.lock();
+      jobs_.pop_front();
+      room_.notify_all();
+    }
+  }
+  void stop() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      closed_ = true;
+    }
+    ready_.notify_all();
+    thread_.join();
+  }
+
+  std::function<void(Job&)> run_;
+  std::size_t capacity_;
+  std::mutex m_;
+  std::condition_variable ready_, room_;
+  std::deque<Job> jobs_;
+  bool closed_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+unsigned thread_count(unsigned requested) {
+  return requested > 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
+}
+
 // The 2nd and 98th percentiles of the valid depths of `frames` (every 8th pixel).
 std::pair<double, double> depth_range(const std::vector<Frame>& frames) {
   std::vector<float> z;
@@ -64,6 +144,7 @@ void make_mesh(OdometryRun& rec, const PipelineConfig& config, const std::vector
   TsdfSettings ts = TsdfSettings::for_depth_range(std::max(0.1, lo), std::max(lo + 0.1, hi));
   ts.voxel_m = config.mesh_voxel_m > 0.0 ? config.mesh_voxel_m : std::max(ts.voxel_m, config.mesh_min_voxel_m);
   ts.truncation_m = config.mesh_truncation_m > 0.0 ? config.mesh_truncation_m : std::max(ts.truncation_m, 4.0 * ts.voxel_m);
+  ts.threads = int(thread_count(config.threads));
   TsdfVolume volume(ts);
   OdometryRun::MeshStats st;
   st.voxel_m = ts.voxel_m;
@@ -109,20 +190,36 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
   // The features of the frames still in the pipeline, for the keyframes the back-end keeps.
   std::deque<std::shared_ptr<const FrameData>> recent;
   std::vector<Frame> keyframe_frames;  // with the back-end: fused into the map at the optimised poses
+  // The back-end takes the keyframes in order, beside the front-end when there are threads for it.
+  struct BackendJob {
+    KeyframeEvent event;  // without pixels
+    std::shared_ptr<const FrameData> features;
+  };
+  const unsigned threads = thread_count(config.threads);
+  std::optional<OrderedWorker<BackendJob>> backend_worker;
+  if (graph)
+    backend_worker.emplace(
+        [&](BackendJob& j) {
+          const auto t0 = Clock::now();
+          graph->add(j.event, std::move(j.features));
+          backend_s += seconds_since(t0);
+        },
+        threads > 1, 64);
 
   auto take = [&](StepOutput&& o) {
     if (callbacks.step) callbacks.step(o);
     for (auto& k : o.keyframes) {
       if (graph) {
-        const auto t0 = Clock::now();
         std::shared_ptr<const FrameData> f;
         for (const auto& r : recent)
           if (r->frame_index == k.frame.index) f = r;
         if (!f) f = p.store.add(k.frame);  // (never: keyframes leave the pipeline within its buffer)
         rec.backend->odometry.push_back(k.frame.timestamp_s, k.T_world_camera);
-        graph->add(k, f);
-        rec.backend->keyframe_bytes += feature_bytes(*f);
-        backend_s += seconds_since(t0);
+        BackendJob job{k, std::move(f)};
+        job.event.frame.color = {};
+        job.event.frame.depth = {};
+        job.event.frame.storage.reset();
+        backend_worker->push(std::move(job));
       } else {
         if (rec.map) rec.map->add(k.frame, k.T_world_camera);
         rec.trajectory.push_back(k.frame.timestamp_s, k.T_world_camera);
@@ -176,6 +273,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
   take(p.finish());
   if (graph) {
     const auto t0 = Clock::now();
+    backend_worker->finish();
     graph->finish();
     BackendRun& b = *rec.backend;
     b.graph = graph->graph();
@@ -184,6 +282,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     b.pieces = graph->piece_count();
     b.optimizations = graph->optimizations();
     b.graph_bytes = graph->memory_bytes();
+    for (std::size_t i = 0; i < b.graph.nodes.size(); ++i) b.keyframe_bytes += feature_bytes(graph->features(i));
     for (const auto& n : b.graph.nodes) rec.trajectory.push_back(n.timestamp_s, n.T_world_camera);
     if (rec.map)
       for (std::size_t i = 0; i < keyframe_frames.size() && i < b.graph.nodes.size(); ++i)

@@ -93,6 +93,21 @@ TEST(RunCli, SameInputSameOutput) {
   EXPECT_EQ(slurp(a / "windows.csv"), slurp(b / "windows.csv"));
 }
 
+TEST(RunCli, TheBackEndOnItsOwnThreadGivesTheSameOutput) {
+  // The first 300 frames of 7-Scenes hold the first loops (near frames 240-280).
+  const fs::path a = scratch("run-threads-1"), b = scratch("run-threads-2");
+  const std::string args = " --last 299 --model none --quiet";
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 1 --out " + q(a)).exit_code, 0);
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 2 --out " + q(b)).exit_code, 0);
+  const std::string loops = slurp(a / "loops.csv");
+  EXPECT_NE(loops.find(",1,0,"), std::string::npos) << "no accepted loop: the back-end had nothing to do\n" << loops;
+  EXPECT_EQ(loops, slurp(b / "loops.csv"));
+  EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum"));
+  EXPECT_EQ(slurp(a / "graph.g2o"), slurp(b / "graph.g2o"));
+  EXPECT_EQ(slurp(a / "keyframes.txt"), slurp(b / "keyframes.txt"));
+  EXPECT_NE(run_ifs("run " + q(data("7scenes-seq")) + " --last 9 --threads -1 --out " + q(a)).exit_code, 0);
+}
+
 // windows.csv rows as columns (the histogram and checks columns hold no commas).
 std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
   std::ifstream in(p);

@@ -100,6 +100,11 @@ struct PipelineConfig {
   double mesh_truncation_m = 0.0;
   double mesh_min_voxel_m = 0.02;
   bool full_matrix = false;  ///< also register every frame to each of the N before it (matrix.csv)
+  /// Threads a run may use (0: all cores). With more than one, the back-end works on its own
+  /// thread beside the front-end and the mesh is integrated on all of them; the output is the
+  /// same for any value (the back-end takes the keyframes in order and the front-end never
+  /// waits on its results).
+  unsigned threads = 0;
   // The input.
   SourceConfig source;
 
