@@ -12,5 +12,23 @@ if [ -n "$missing" ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
 fi
+# The report's interactive viewer: three.js from npm (MIT), into the build tree, never into the
+# repository; installed with ifs as share/ifs/viewer/three.min.js. Without npm (or offline) the
+# reports keep their static model pictures and say that the viewer is missing.
+if ! command -v npm >/dev/null 2>&1; then
+  { $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm; } ||
+    echo "setup: warning: could not install nodejs and npm" >&2
+fi
+THREE_VERSION=0.149.0  # a release that still ships a single-file, non-module build/three.min.js
+THREE_JS=build/viewer/node_modules/three/build/three.min.js
+if [ ! -f "$THREE_JS" ] || ! grep -q "\"version\": \"$THREE_VERSION\"" build/viewer/node_modules/three/package.json 2>/dev/null; then
+  if command -v npm >/dev/null 2>&1 &&
+     npm install --prefix build/viewer "three@$THREE_VERSION" --no-save --no-package-lock --no-audit --no-fund >/dev/null 2>&1 &&
+     [ -f "$THREE_JS" ]; then
+    echo "setup: three@$THREE_VERSION for the report's viewer in $THREE_JS"
+  else
+    echo "setup: warning: could not fetch three@$THREE_VERSION with npm; reports will have no interactive viewer" >&2
+  fi
+fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${IFS_CMAKE_ARGS:-}
 cmake --build build -j"$(nproc)"

@@ -29,6 +29,7 @@
 #include <ifs/io/run_record.hpp>
 
 #include "commands.hpp"
+#include "model_report.hpp"
 #include "source_options.hpp"
 #include "subprocess.hpp"
 #include "svg_plot.hpp"
@@ -54,7 +55,7 @@ struct CompareArgs {
   std::vector<std::string> features = {"orb"};
   std::vector<std::string> matchers = {"bf"};
   std::vector<std::string> run_options;  ///< passed to every `ifs run`
-  bool map = false;
+  std::string models = "ifs";  ///< which runs fuse their model: ifs | all | none
 };
 
 /// A run's numbers the tables print; NaN ("-") where the run failed or has no ATE.
@@ -171,6 +172,16 @@ std::vector<Method> methods_of(const CompareArgs& a) {
         m.push_back({name, {"--selector", s, "--features", f, "--matcher", x}});
       }
   return m;
+}
+
+// Whether a run with these `ifs run` options fuses its model (--models): all, none, or the IFS
+// runs only (the last --selector given, ifs when none is).
+bool fuses_model(const std::string& models, const std::vector<std::string>& run_args) {
+  if (models != "ifs") return models == "all";
+  std::string selector = "ifs";
+  for (std::size_t i = 0; i + 1 < run_args.size(); ++i)
+    if (run_args[i] == "--selector") selector = run_args[i + 1];
+  return selector == "ifs";
 }
 
 std::string safe_name(std::string s) {
@@ -314,13 +325,38 @@ std::string ifs_figures(const RunRecord& rec) {
   return html;
 }
 
+// The models of one input's runs: each IFS run's and any other run's that wrote one, as
+// pictures; the first kViewersPerInput of them in the interactive viewer too.
+void model_sections(std::ostringstream& h, ModelReport& models, const std::vector<RunRow>& rows,
+                    const std::string& input, const Trajectory* gt, const std::string& which) {
+  std::vector<const RunRow*> shown;
+  for (const auto& r : rows)
+    if (r.input == input && r.ok &&
+        (r.rec->selector == "ifs" || fs::exists(r.dir / "mesh.ply") || fs::exists(r.dir / "map.ply")))
+      shown.push_back(&r);
+  if (shown.empty()) return;
+  h << "<h3>Models</h3>\n<p>The model of each IFS run (--models " << html_escape(which)
+    << "; their wall and CPU times include fusing it) and of any other run that wrote one, from above, "
+       "from the side and obliquely. The first "
+    << kViewersPerInput << " also in an interactive viewer (decimated to at most " << kViewerMaxTriangles
+    << " triangles or " << kViewerMaxPoints << " points).</p>\n";
+  if (!models.viewer_available()) h << "<p class=\"ifs-viewer-missing\">" << ModelReport::missing_note() << "</p>\n";
+  std::string html;
+  std::size_t viewers = 0;
+  for (const RunRow* r : shown)
+    viewers += models.section(html, r->method, r->dir, r->rec->trajectory, gt, viewers < kViewersPerInput);
+  h << html;
+}
+
 void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
                   const std::map<std::string, std::optional<Trajectory>>& gts, const fs::path& path) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ifs compare</title><style>"
        "body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse;margin:12px 0}"
        "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}th{background:#f2f2f2}"
-       "td.l{text-align:left}.err{color:#b00}svg.ifs-plot{margin:6px;border:1px solid #eee}</style></head><body>\n";
+       "td.l{text-align:left}.err{color:#b00}svg.ifs-plot{margin:6px;border:1px solid #eee}</style>\n";
+  ModelReport models;
+  h << models.head_html() << "</head><body>\n";
   h << "<h1>ifs compare</h1>\n<p>" << rows.size() << " runs; every method reads identical frames (options: "
     << html_escape([&] {
          std::string s;
@@ -422,8 +458,9 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
         h << "<h3>IFS: " << html_escape(r.method) << "</h3>\n" << ifs_figures(*r.rec);
         break;
       }
+    model_sections(h, models, rows, in, gt ? &*gt : nullptr, a.models);
   }
-  h << "</body></html>\n";
+  h << model_images_script() << "</body></html>\n";
   std::ofstream out(path);
   out << h.str();
   if (!out) throw InputError(path.string(), "write failed");
@@ -496,10 +533,10 @@ void run_compare(const CompareArgs& a) {
       r.dir = dir / "runs" / safe_name(in_name) / safe_name(m.name);
       fs::create_directories(r.dir);
       std::vector<std::string> args = {"run", in, "--out", r.dir.string(), "--quiet"};
-      if (!a.map) args.push_back("--no-map");
       for (const auto& x : source_args(a.source)) args.push_back(x);
       for (const auto& x : a.run_options) args.push_back(x);
       for (const auto& x : m.args) args.push_back(x);
+      if (!fuses_model(a.models, args)) args.push_back("--no-map");
       run_child(r, args);
       if (r.ok) {
         try {
@@ -611,7 +648,12 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--matchers", a->matchers, "Matchers to run (without --plan)")->delimiter(',')->capture_default_str();
   cmd->add_option("--run-option", a->run_options, "An extra `ifs run` option for every method (repeatable)")
       ->allow_extra_args(false);
-  cmd->add_flag("--map", a->map, "Fuse map.ply in every run (slower)");
+  cmd->add_option("--models", a->models,
+                  "Runs that fuse their model (mesh.ply; --run-option --model --run-option cloud: map.ply) and have it "
+                  "shown in the report: ifs (the IFS runs) | all | none")
+      ->check(CLI::IsMember({"ifs", "all", "none"}))
+      ->capture_default_str();
+  cmd->add_flag_callback("--map", [a] { a->models = "all"; }, "Every run fuses its model (--models all; slower)");
   add_source_options(*cmd, a->source);
   cmd->callback([a] { run_compare(*a); });
 }
