@@ -30,15 +30,16 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// Runs `ifs ARGS` (ARGS is shell-quoted by the caller) with a timeout so a hang fails the test.
-inline CliResult run_ifs(const std::string& args, int timeout_s = 600) {
+/// Runs `ifs ARGS` (ARGS is shell-quoted by the caller) with a timeout so a hang fails the test;
+/// `env` (e.g. "NAME=value", shell-quoted by the caller) is set for it.
+inline CliResult run_ifs(const std::string& args, int timeout_s = 600, const std::string& env = "") {
   static int counter = 0;
   const auto dir = std::filesystem::path(IFS_TEST_BINARY_DIR) / "cli-output";
   std::filesystem::create_directories(dir);
   const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(counter++);
   const auto out = dir / (tag + ".out"), err = dir / (tag + ".err");
-  const std::string cmd = "timeout " + std::to_string(timeout_s) + " '" + std::string(IFS_CLI_PATH) + "' " + args +
-                          " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + "timeout " + std::to_string(timeout_s) + " '" +
+                          std::string(IFS_CLI_PATH) + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

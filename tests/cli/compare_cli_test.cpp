@@ -6,11 +6,15 @@
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cli/cli_runner.hpp"
 
@@ -107,6 +111,108 @@ TEST_F(CompareCli, ReportRendersInHeadlessChromium) {
   EXPECT_LT(cv::countNonZero(shot > 250), shot.total() * 0.97) << "the screenshot is (almost) all white";
 }
 
+// ---- the report's model views -------------------------------------------------------------
+
+std::vector<unsigned char> unbase64(const std::string& s) {
+  std::vector<unsigned char> out;
+  unsigned v = 0;
+  int bits = 0;
+  for (char c : s) {
+    const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const char* at = c ? std::strchr(k, c) : nullptr;
+    if (!at) break;
+    v = v << 6 | unsigned(at - k), bits += 6;
+    if (bits >= 8) bits -= 8, out.push_back(static_cast<unsigned char>(v >> bits & 0xff));
+  }
+  return out;
+}
+
+// The static pictures of the models in report.html, decoded.
+std::vector<cv::Mat> model_pictures(const std::string& html) {
+  std::vector<cv::Mat> out;
+  const std::string tag = "class=\"ifs-model-view\"", src = "src=\"data:image/png;base64,";
+  for (std::size_t at = html.find(tag); at != std::string::npos; at = html.find(tag, at + 1)) {
+    const std::size_t b = html.find(src, at) + src.size(), e = html.find('"', b);
+    out.push_back(cv::imdecode(unbase64(html.substr(b, e - b)), cv::IMREAD_COLOR));
+  }
+  return out;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Loads `report` in headless Chromium with software WebGL (SwiftShader) and returns the DOM
+// after the page's scripts ran.
+std::string rendered_dom(const std::string& browser, const fs::path& report, const fs::path& scratch_dir) {
+  const std::string flags = " --headless --no-sandbox --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader "
+                            "--disable-background-networking --disable-dev-shm-usage --virtual-time-budget=10000 "
+                            "--user-data-dir='" + (scratch_dir / "chromium-profile-models").string() + "' ";
+  const fs::path dom = scratch_dir / "models-dom.html";
+  const std::string cmd = "timeout 120 " + browser + flags + "--dump-dom 'file://" + fs::absolute(report).string() +
+                          "' > '" + dom.string() + "' 2>/dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return slurp(dom);
+}
+
+TEST_F(CompareCli, ModelViewsRenderInHeadlessChromium) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path o = *out_ / "out";
+  // --models ifs (the default): the IFS run fused its mesh, the baseline did not.
+  ASSERT_TRUE(fs::exists(o / "runs" / "7scenes-seq" / "ifs" / "mesh.ply"));
+  EXPECT_FALSE(fs::exists(o / "runs" / "7scenes-seq" / "consecutive" / "mesh.ply"));
+  const std::string html = slurp(o / "report.html");
+  EXPECT_NE(html.find("<h3>Models</h3>"), std::string::npos);
+  EXPECT_NE(html.find("mesh.ply: "), std::string::npos);
+  // Three pictures of the one model: not blank, the model drawn (grey-to-coloured shading) and
+  // the estimated trajectory over it (its red, 214 39 40).
+  const std::vector<cv::Mat> pictures = model_pictures(html);
+  ASSERT_EQ(pictures.size(), 3u);
+  for (const cv::Mat& p : pictures) {
+    ASSERT_FALSE(p.empty());
+    EXPECT_EQ(p.cols, 480);
+    cv::Mat gray;
+    cv::cvtColor(p, gray, cv::COLOR_BGR2GRAY);
+    EXPECT_GT(cv::countNonZero(gray < 240), int(p.total() / 20)) << "the model covers under 5 % of the picture";
+    cv::Mat red;
+    cv::inRange(p, cv::Scalar(20, 20, 190), cv::Scalar(60, 60, 235), red);
+    EXPECT_GT(cv::countNonZero(red), 30) << "no trajectory drawn";
+  }
+  const std::string browser = chromium();
+  ASSERT_FALSE(browser.empty()) << "headless Chromium is needed (apt-get install chromium)";
+  const std::string dom = rendered_dom(browser, o / "report.html", *out_);
+  // The browser decoded every picture, and the viewer (three.js, WebGL in SwiftShader) drew the
+  // model: its canvas counts the pixels that differ from the background after the first frame.
+  EXPECT_EQ(count_of(dom, "data-decoded=\"480x360\""), 3u);
+  ASSERT_EQ(html.find("three.min.js not found"), std::string::npos)
+      << "the viewer library is missing: run scripts/setup.sh (npm install three)";
+  const std::string mark = "data-nonblank-pixels=\"";
+  const std::size_t at = dom.find(mark);
+  ASSERT_NE(at, std::string::npos) << "the viewer did not render";
+  const long nonblank = std::stol(dom.substr(at + mark.size()));
+  EXPECT_GT(nonblank, 720L * 480L / 20) << "the viewer's canvas is (almost) blank";
+  EXPECT_EQ(dom.find("data-error="), std::string::npos);
+}
+
+TEST(CompareModels, WithoutTheViewerLibraryTheReportSaysSoAndKeepsThePictures) {
+  const fs::path out = scratch("compare-no-viewer");
+  const fs::path plan = out / "plan.json";
+  std::ofstream(plan) << R"({"methods": [{"name": "ifs", "args": ["--selector", "ifs"]},
+                                          {"name": "ifs-no-model", "args": ["--selector", "ifs", "--model", "none"]}]})";
+  const CliResult r = run_ifs("compare " + q(data("7scenes-seq")) + " --last 19 --stride 2 --plan " + q(plan) +
+                              " --out " + q(out / "out"), 600, "IFS_VIEWER_JS=/nonexistent/three.min.js");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string html = slurp(out / "out" / "report.html");
+  EXPECT_NE(html.find("interactive viewer unavailable: three.min.js not found; run scripts/setup.sh"),
+            std::string::npos);
+  EXPECT_EQ(html.find("<canvas"), std::string::npos);
+  EXPECT_EQ(html.find("function ifsViewer"), std::string::npos);
+  EXPECT_EQ(model_pictures(html).size(), 3u);  // the first run's; the second has none
+  EXPECT_NE(html.find("no model (the run wrote neither mesh.ply nor map.ply)"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ifs::test
 
@@ -120,6 +226,12 @@ TEST(DemoCli, GeneratesAHallwayTrialRunsTheSelectorsAndWritesTheReport) {
   EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out / "hallway" / "medium1-3m" / "groundtruth.txt"));
   EXPECT_TRUE(std::filesystem::exists(out / "report" / "report.html"));
+  // The IFS run's model, listed and shown in the report.
+  const std::filesystem::path mesh = out / "report" / "runs" / "medium1-3m" / "ifs" / "mesh.ply";
+  EXPECT_TRUE(std::filesystem::exists(mesh));
+  EXPECT_NE(r.out.find("model: " + std::filesystem::absolute(mesh).string()), std::string::npos) << r.out;
+  const std::string report = slurp(out / "report" / "report.html");
+  EXPECT_NE(report.find("class=\"ifs-model-view\""), std::string::npos);
   std::ifstream js(out / "report" / "results.json");
   const nlohmann::json j = nlohmann::json::parse(js);
   ASSERT_EQ(j.size(), 2u);
