@@ -649,8 +649,8 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--run-option", a->run_options, "An extra `ifs run` option for every method (repeatable)")
       ->allow_extra_args(false);
   cmd->add_option("--models", a->models,
-                  "Runs that fuse their model (mesh.ply; --run-option --model --run-option cloud: map.ply) and have it "
-                  "shown in the report: ifs (the IFS runs) | all | none")
+                  "Runs that fuse their model (mesh.ply, or map.ply with --run-option --model --run-option cloud), "
+                  "which the report shows: ifs (the IFS runs) | all | none")
       ->check(CLI::IsMember({"ifs", "all", "none"}))
       ->capture_default_str();
   cmd->add_flag_callback("--map", [a] { a->models = "all"; }, "Every run fuses its model (--models all; slower)");

@@ -2,6 +2,7 @@
 // Copyright (c) 2026 The ifs authors
 // `ifs demo`: the canine hallway trials (or the user's recordings), IFS and the baselines on
 // each, and the report.
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <filesystem>
@@ -70,6 +71,14 @@ void run_demo(const DemoArgs& a) {
   run_step(args);
   std::printf("report: %s\ntables: %s\n", fs::absolute(dir / "report" / "report.html").string().c_str(),
               fs::absolute(dir / "report" / "results.md").string().c_str());
+  // The models compare had the IFS runs fuse (the report shows them: pictures and a viewer).
+  std::vector<fs::path> models;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir / "report" / "runs", ec); !ec && it != fs::end(it);
+       it.increment(ec))
+    if (it->path().filename() == "mesh.ply" || it->path().filename() == "map.ply") models.push_back(it->path());
+  std::sort(models.begin(), models.end());
+  for (const auto& m : models) std::printf("model: %s\n", fs::absolute(m).string().c_str());
 }
 
 }  // namespace
@@ -77,7 +86,8 @@ void run_demo(const DemoArgs& a) {
 void add_demo_command(CLI::App& app) {
   auto a = std::make_shared<DemoArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Generate the canine hallway trials (or take your recordings), run IFS and the baselines, write the report");
+      "demo", "Generate the canine hallway trials (or take your recordings), run IFS and the baselines, write the report "
+      "(tables, plots, the IFS runs' models)");
   cmd->add_option("INPUT", a->inputs, "Your data-set folders or .oni files (default: generated hallway trials)");
   cmd->add_option("--out", a->out_dir, "Output folder")->capture_default_str();
   cmd->add_option("--trials", a->trials, "Hallway trials: slow1 slow2 medium1 medium2 fast1 fast2 cart, or all")
