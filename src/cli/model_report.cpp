@@ -199,7 +199,7 @@ std::string viewer_payload(const ModelScene& scene, const ViewFrame& f, std::siz
   j["col"] = base64(m.colors.data(), m.colors.size() * 3);
   if (!cloud) j["idx"] = base64(m.triangles.data(), m.triangles.size() * 3 * sizeof(std::uint32_t));
   j["up"] = vec(f.up), j["major"] = vec(f.major), j["centre"] = vec(f.centre), j["radius"] = f.radius;
-  j["point_size"] = std::max(0.004f, 2.5f * f.radius / std::sqrt(float(std::max<std::size_t>(m.vertices.size(), 1))));
+  j["point_size"] = 1.5f * point_spacing(m, f);
   j["paths"] = nlohmann::json::array();
   for (const auto& p : scene.paths)
     j["paths"].push_back({{"label", p.label}, {"color", hex(p.rgb)}, {"dots", p.dots},
@@ -234,7 +234,6 @@ std::string ModelReport::missing_note() {
 std::string ModelReport::head_html() const {
   std::string h = "<style>img.ifs-model-view{margin:4px;border:1px solid #ddd}canvas.ifs-viewer{border:1px solid #ccc;"
                   "max-width:100%;touch-action:none;cursor:grab}.ifs-viewer-note{color:#666;font-size:90%}</style>\n";
-  if (viewer_available()) h += "<script>" + script_safe(library_) + "</script>\n<script>" + kViewerJs + "</script>\n";
   return h;
 }
 
@@ -283,6 +282,8 @@ bool ModelReport::section(std::string& html, const std::string& title, const fs:
             base64(v.png.data(), v.png.size()) + "\">";
   html += "</div>\n";
   if (!with_viewer || !viewer_available()) return false;  // the section's introduction says why
+  if (next_id_ == 0)  // the library and the viewer's code once, before the first viewer
+    html += "<script>" + script_safe(library_) + "</script>\n<script>" + kViewerJs + "</script>\n";
   const std::string id = "ifs-viewer-" + std::to_string(next_id_++);
   std::size_t shown = 0;
   const std::string payload = viewer_payload(scene, f, shown);

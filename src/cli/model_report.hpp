@@ -31,7 +31,8 @@ class ModelReport {
 
   bool viewer_available() const { return !library_.empty(); }
 
-  /// For the report's <head>: the library and the viewer's own code, or nothing without them.
+  /// For the report's <head>: the style of the model sections. (The library and the viewer's
+  /// code come with the first viewer, so that a report without one does not carry them.)
   std::string head_html() const;
 
   /// The section of one run: title, the model's size, three pictures and (with_viewer and the

@@ -135,7 +135,7 @@ void draw_points(const TriangleMesh& m, const Camera& c, float radius, Raster& r
     px[i] = c.project(m.vertices[i]);
     zlo = std::min(zlo, px[i].z()), zhi = std::max(zhi, px[i].z());
   }
-  const int s = std::max(1, int(std::lround(radius * c.scale)));
+  const int s = std::max(1, int(std::lround(0.75f * radius * c.scale)));  // half-width + 1
   for (std::size_t i = 0; i < px.size(); ++i) {
     const float shade = 0.55f + 0.45f * (px[i].z() - zlo) / std::max(zhi - zlo, 1e-6f);
     const Eigen::Vector3f col = color_of(m, i) * shade;
@@ -161,13 +161,6 @@ void draw_paths(const std::vector<ViewPath>& paths, const Camera& c, Raster& r) 
     if (path.dots)
       for (const auto& p : pts) cv::circle(r.image, p, 3 * 4, col, cv::FILLED, cv::LINE_AA, 2);
   }
-}
-
-// A spacing of a cloud's points: the side of a square that the points would tile over its bounds' largest face.
-float point_spacing(const TriangleMesh& m, const ViewFrame& f) {
-  if (m.vertices.empty()) return 0.01f;
-  const float face = (2 * f.radius) * (2 * f.radius);
-  return std::clamp(std::sqrt(face / float(m.vertices.size())) * 0.5f, 0.002f, 0.1f);
 }
 
 // The normal of the model's horizontal surfaces (a room's floor, table tops) nearest `hint`:
@@ -196,6 +189,20 @@ Eigen::Vector3f refined_up(const TriangleMesh& m, const Eigen::Vector3f& hint) {
 }
 
 }  // namespace
+
+// On a grid of cells much larger than it, a surface sampled at
+// spacing s puts (cell / s)^2 points into each cell it crosses.
+float point_spacing(const TriangleMesh& m, const ViewFrame& f) {
+  if (m.vertices.empty()) return 0.01f;
+  const float cell = f.radius / 40;
+  std::unordered_map<std::uint64_t, int> occupied;
+  for (const auto& p : m.vertices) {
+    const Eigen::Vector3f q = (p - f.centre) / cell + Eigen::Vector3f::Constant(1 << 20);
+    auto bits = [](float x) { return std::uint64_t(std::max(0.0f, x)) & 0x1fffff; };
+    ++occupied[bits(q.x()) | bits(q.y()) << 21 | bits(q.z()) << 42];
+  }
+  return std::clamp(cell * std::sqrt(float(occupied.size()) / float(m.vertices.size())), 0.002f, 0.1f);
+}
 
 ViewFrame view_frame(const ModelScene& scene) {
   ViewFrame f;
@@ -287,9 +294,10 @@ TriangleMesh decimate(const TriangleMesh& mesh, std::size_t max_elements) {
       edges += (mesh.vertices[mesh.triangles[i][0]] - mesh.vertices[mesh.triangles[i][1]]).norm();
     cell = edges / double(std::max<std::size_t>(n, 1));
   }
-  cell = std::max(cell, 1e-6) * std::sqrt(double(count(mesh)) / double(max_elements));
+  // Starts finer than the estimate (vertices on a voxel grid merge early) and coarsens.
+  cell = 0.6 * std::max(cell, 1e-6) * std::sqrt(double(count(mesh)) / double(max_elements));
   const bool colored = mesh.colors.size() == mesh.vertices.size();
-  for (int attempt = 0; attempt < 30; ++attempt, cell *= 1.25) {
+  for (int attempt = 0; attempt < 60; ++attempt, cell *= 1.1) {
     TriangleMesh out;
     std::unordered_map<std::uint64_t, std::uint32_t> index;
     std::vector<Eigen::Vector3d> sum, rgb;

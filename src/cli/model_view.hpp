@@ -46,6 +46,9 @@ struct ViewFrame {
 
 ViewFrame view_frame(const ModelScene& scene);
 
+/// The spacing of a cloud's points [m] (from how many cells of a coarse grid they occupy).
+float point_spacing(const TriangleMesh& cloud, const ViewFrame& frame);
+
 /// One rendered view, PNG encoded.
 struct ModelImage {
   std::string name;  ///< "top-down", "side", "oblique"
