@@ -69,7 +69,8 @@ run_compare() {  # NAME ARGS... [--plan PLAN] (default: plan.json)
   [[ " $* " == *" --plan "* ]] && plan=()
   echo "$name: ifs compare $*"
   mkdir -p "$(dirname "$OUT/$name")"
-  "$IFS_BIN" compare "$@" "${plan[@]}" --out "$OUT/$name" > "$OUT/$name.log" 2>&1 ||
+  # --models none: no run fuses a model, so the methods' times compare as before the model views.
+  "$IFS_BIN" compare "$@" "${plan[@]}" --models none --out "$OUT/$name" > "$OUT/$name.log" 2>&1 ||
     { echo "$name failed: see $OUT/$name.log" >&2; return 1; }
 }
 
