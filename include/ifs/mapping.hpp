@@ -8,6 +8,7 @@
 #include <ifs/mapping/appearance_index.hpp>
 #include <ifs/mapping/backend_settings.hpp>
 #include <ifs/mapping/keyframe_graph.hpp>
+#include <ifs/mapping/mesh_settings.hpp>
 #include <ifs/mapping/pose_graph.hpp>
 #include <ifs/mapping/pose_graph_error.hpp>
 #include <ifs/mapping/tsdf.hpp>

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include <ifs/mapping/mesh_settings.hpp>
 #include <ifs/odometry/odometry.hpp>
 #ifdef IFS_HAVE_CERES
 #include <ifs/ceres/pose_graph_optimizer.hpp>
@@ -43,27 +44,14 @@ std::size_t feature_bytes(const FrameData& f) {
   return b;
 }
 
-// The 2nd and 98th percentiles of the valid depths of `frames` (every 8th pixel).
-std::pair<double, double> depth_range(const std::vector<Frame>& frames) {
-  std::vector<float> z;
-  for (const Frame& f : frames) {
-    if (f.depth.empty()) continue;
-    for (int v = 0; v < f.depth.height(); v += 8)
-      for (int u = 0; u < f.depth.width(); u += 8)
-        if (const float d = f.depth.at_m(u, v); d > 0.0f) z.push_back(d);
-  }
-  if (z.size() < 50) return {0.3, 4.0};
-  std::sort(z.begin(), z.end());
-  return {z[z.size() * 2 / 100], z[z.size() * 98 / 100]};
-}
-
-// The mesh model: the keyframes integrated into a TSDF at their final poses.
+// The mesh model: the keyframes integrated into a TSDF at their final poses, with the settings
+// the shared rule picks from their depths (mapping/mesh_settings.hpp; `ifs mesh` uses it too).
 void make_mesh(OdometryRun& rec, const PipelineConfig& config, const std::vector<Frame>& frames,
                const std::vector<Pose>& poses) {
-  const auto [lo, hi] = depth_range(frames);
-  TsdfSettings ts = TsdfSettings::for_depth_range(std::max(0.1, lo), std::max(lo + 0.1, hi));
-  ts.voxel_m = config.mesh_voxel_m > 0.0 ? config.mesh_voxel_m : std::max(ts.voxel_m, config.mesh_min_voxel_m);
-  ts.truncation_m = config.mesh_truncation_m > 0.0 ? config.mesh_truncation_m : std::max(ts.truncation_m, 4.0 * ts.voxel_m);
+  std::vector<float> depths;
+  for (const Frame& f : frames) add_depth_samples(f, depths);
+  const TsdfSettings ts =
+      mesh_tsdf_settings(depths, config.mesh_voxel_m, config.mesh_truncation_m, config.mesh_min_voxel_m);
   TsdfVolume volume(ts);
   OdometryRun::MeshStats st;
   st.voxel_m = ts.voxel_m;
