@@ -404,13 +404,6 @@ TEST(Tsdf, SettingsForADepthRange) {
 
 // ---- the synthetic hallway from ground truth ---------------------------------------------------
 
-/// Distance to the nearest of the hallway box's six planes (the doors and boards are texture).
-double hallway_distance(const hallway::HallwaySpec& h, const Eigen::Vector3d& p) {
-  return std::min({std::abs(p.x() + h.start_margin_m), std::abs(p.x() - (h.length_m + h.end_margin_m)),
-                   std::abs(p.y() - h.width_m / 2.0), std::abs(p.y() + h.width_m / 2.0), std::abs(p.z()),
-                   std::abs(p.z() - h.height_m)});
-}
-
 TEST(TsdfHallway, Slow1FromGroundTruthPosesIsWithinOnePointFiveCentimetres) {
   // slow1 with the Kinect's depth noise and disparity quantisation; one colour sub-frame (no
   // blur) to keep the render cheap. Every 5th of the first 100 frames at its ground-truth pose.
@@ -438,7 +431,7 @@ TEST(TsdfHallway, Slow1FromGroundTruthPosesIsWithinOnePointFiveCentimetres) {
   const TriangleMesh m = vol.extract_mesh();
   ASSERT_GT(m.vertices.size(), 10000u);
   std::vector<double> d;
-  for (const auto& p : m.vertices) d.push_back(hallway_distance(trial.hall, p.cast<double>()));
+  for (const auto& p : m.vertices) d.push_back(hallway::surface_distance(trial.hall, p.cast<double>()));
   const double median = percentile(d, 0.5), p95 = percentile(d, 0.95);
   EXPECT_LE(median, 0.015);
   RecordProperty("voxel_mm", std::to_string(s.voxel_m * 1e3));

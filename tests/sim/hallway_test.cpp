@@ -95,6 +95,37 @@ TEST(Hallway, DepthIsTheAnalyticDistanceToTheWall) {
   EXPECT_GT(valid, 500);
 }
 
+TEST(Hallway, SurfaceDistanceIsZeroOnTheRenderedDepthAndExactInside) {
+  HallwaySpec hall;
+  hall.length_m = 20.0;
+  // Hand-picked points: the centre line at 1 m height is 1 m from either side wall; near the
+  // floor the floor wins; near the start wall (x = -2.5) that one.
+  EXPECT_DOUBLE_EQ(surface_distance(hall, {5.0, 0.0, 1.0}), 1.0);
+  EXPECT_DOUBLE_EQ(surface_distance(hall, {5.0, 0.3, 0.1}), 0.1);
+  EXPECT_NEAR(surface_distance(hall, {-2.3, 0.0, 1.2}), 0.2, 1e-12);
+  EXPECT_NEAR(surface_distance(hall, {21.4, 0.0, 1.2}), 0.1, 1e-12);  // end wall at 20 + 1.5
+  EXPECT_NEAR(surface_distance(hall, {5.0, -0.98, 2.0}), 0.02, 1e-12);
+  // Every pixel of an exact render back-projects onto a surface.
+  const KinectModel sensor = exact_sensor();
+  const HallwayRenderer r(hall, sensor, 3);
+  const PinholeIntrinsics k = r.intrinsics();
+  const GaitModel g = GaitModel::for_speed(1.0, false, 3, hall);
+  std::vector<float> depth;
+  int checked = 0;
+  for (double t : {0.0, 3.1}) {
+    const Pose T = g.camera_pose(t);
+    r.depth_only(T, depth);
+    for (int v = 0; v < 480; v += 23)
+      for (int u = 0; u < 640; u += 29) {
+        const double z = depth[std::size_t(v) * 640 + std::size_t(u)];
+        if (!(z > 0.0)) continue;
+        EXPECT_LT(surface_distance(hall, T * k.back_project(u, v, z)), 1e-5 * z) << u << "," << v;
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 500);
+}
+
 /// Mean squared gradient of the gray image: high when sharp.
 double sharpness(const HallwayFrame& f) {
   const auto& c = f.color;

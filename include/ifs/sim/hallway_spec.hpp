@@ -12,6 +12,8 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Core>
+
 #include <ifs/core/camera.hpp>
 #include <ifs/core/error.hpp>
 
@@ -64,6 +66,16 @@ struct HallwaySpec {
   }
   double featureless_end() const { return std::min(featureless_begin() + featureless_length_m, length_m); }
 };
+
+/// Distance [m] from p (hallway frame) to the nearest of the hallway box's six planes: the floor,
+/// the ceiling, the side walls and the end walls. The doors, plates and notice boards are texture
+/// on the walls (no relief), so this is the exact distance to the rendered surfaces for points
+/// inside the box. The mesh-quality measure of `ifs eval mesh --hallway` and the TSDF tests.
+inline double surface_distance(const HallwaySpec& h, const Eigen::Vector3d& p) {
+  return std::min({std::abs(p.x() + h.start_margin_m), std::abs(p.x() - (h.length_m + h.end_margin_m)),
+                   std::abs(p.y() - h.width_m / 2.0), std::abs(p.y() + h.width_m / 2.0), std::abs(p.z()),
+                   std::abs(p.z() - h.height_m)});
+}
 
 // ---- the sensor ----------------------------------------------------------------------------
 
