@@ -90,6 +90,12 @@ if(TARGET ifs_opencv)
     target_link_libraries(ifs_opencv_tests PRIVATE ifs::nanoflann)  # KD-tree conformance on real clouds
     target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_NANOFLANN=1)
   endif()
+  # The cross-check of the TSDF against OpenCV's KinectFusion volume (contrib rgbd), where packaged
+  # (OpenCV's config imports every module it was built with as a target).
+  if(TARGET ifs_opencv_tests AND TARGET opencv_rgbd)
+    target_link_libraries(ifs_opencv_tests PRIVATE opencv_rgbd)
+    target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_KINFU=1)
+  endif()
 endif()
 if(TARGET ifs_odometry)
   find_package(nlohmann_json 3 REQUIRED)
