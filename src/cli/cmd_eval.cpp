@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // `ifs eval ape|rpe GT EST` and `ifs eval waypoints WAYPOINTS EST`: trajectory metrics
-// (definitions in ifs/eval/metrics.hpp).
+// (definitions in ifs/eval/metrics.hpp); `ifs eval mesh EST.ply REF.ply|--hallway DIR`: model
+// distances (ifs/eval/mesh_distance.hpp).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -9,9 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -24,13 +24,17 @@
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
+#include <ifs/eval/mesh_distance.hpp>
 #include <ifs/eval/metrics.hpp>
+#include <ifs/io/mesh_ply.hpp>
+#include <ifs/mapping/tsdf.hpp>
+#include <ifs/sim/hallway_spec.hpp>
 #include <ifs/io/line_reader.hpp>
-#include <ifs/io/redwood_log.hpp>
 #include <ifs/io/tum_io.hpp>
 
 #include "commands.hpp"
 #include "svg_plot.hpp"
+#include "trajectory_input.hpp"
 
 namespace ifs::cli {
 
@@ -53,38 +57,6 @@ struct RpeArgs : CommonArgs {
   double delta = 1.0;
   std::string unit = "frames";
 };
-
-// ---- ground-truth readers ---------------------------------------------------------------
-
-/// A 7-Scenes pose folder: frame-N.pose.txt, timestamp N / fps. Images are not opened.
-Trajectory read_7scenes_poses(const std::string& folder, double fps) {
-  static const std::regex re(R"(frame-(\d+)\.pose\.txt)");
-  std::map<long, std::string> files;
-  for (const auto& entry : fs::directory_iterator(folder)) {
-    std::smatch m;
-    const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && std::regex_match(name, m, re)) files[std::stol(m[1].str())] = entry.path().string();
-  }
-  if (files.empty()) throw InputError(folder, "no frame-NNNNNN.pose.txt pose files in the folder");
-  Trajectory t;
-  for (const auto& [index, path] : files) t.push_back(double(index) / fps, read_pose_matrix(path));
-  return t;
-}
-
-Trajectory read_ground_truth(const std::string& path, double fps) {
-  if (!(fps > 0.0) || !std::isfinite(fps)) throw InvalidArgument("--fps must be > 0");
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return read_7scenes_poses(path, fps);
-  if (!fs::exists(path, ec)) throw InputError(path, "no such file or folder");
-  if (fs::path(path).extension() == ".log") return read_redwood_log(path, fps);
-  return read_tum(path);
-}
-
-Trajectory read_estimate(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, "no such file");
-  return read_tum(path);
-}
 
 EvalOptions make_options(const CommonArgs& a) {
   EvalOptions o;
@@ -371,6 +343,97 @@ void run_waypoints(const CommonArgs& a) {
   print_stats("position error", r.translation, "m");
 }
 
+// ---- models ---------------------------------------------------------------------------------
+
+struct MeshEvalArgs {
+  std::string est, ref, hallway_dir;
+  std::string json;  ///< "-": stdout; else a file
+  bool json_given = false;
+};
+
+std::vector<Eigen::Vector3d> mesh_points(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file");
+  const TriangleMesh m = read_mesh_ply(path);
+  if (m.vertices.empty()) throw InputError(path, "the mesh has no vertices");
+  std::vector<Eigen::Vector3d> p;
+  p.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) p.push_back(v.cast<double>());
+  return p;
+}
+
+/// The hallway's box from DIR/hallway.json (written by `ifs synth hallway`).
+hallway::HallwaySpec read_hallway_box(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "hallway.json").string();
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open (expected a folder written by `ifs synth hallway`)");
+  nlohmann::json j;
+  try {
+    in >> j;
+    const auto& h = j.at("hallway");
+    hallway::HallwaySpec spec;
+    spec.length_m = h.at("length_m").get<double>();
+    spec.width_m = h.at("width_m").get<double>();
+    spec.height_m = h.at("height_m").get<double>();
+    spec.start_margin_m = -h.at("x_min_m").get<double>();
+    spec.end_margin_m = h.at("x_max_m").get<double>() - spec.length_m;
+    return spec;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("not a hallway description: ") + e.what());
+  }
+}
+
+nlohmann::json distance_json(const DistanceStats& s) {
+  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"p90", s.p90}, {"p95", s.p95}, {"max", s.max}};
+}
+
+void print_distances(const char* title, const DistanceStats& s) {
+  std::printf("%s [m], %zu points\n  mean   %.6f\n  median %.6f\n  p90    %.6f\n  p95    %.6f\n  max    %.6f\n", title,
+              s.count, s.mean, s.median, s.p90, s.p95, s.max);
+}
+
+void run_mesh_eval(const MeshEvalArgs& a) {
+  if (a.ref.empty() == a.hallway_dir.empty())
+    throw InvalidArgument("ifs eval mesh: give either REF.ply or --hallway DIR (not both, not neither)");
+  std::optional<hallway::HallwaySpec> box;
+  if (!a.hallway_dir.empty()) box = read_hallway_box(a.hallway_dir);
+  const std::vector<Eigen::Vector3d> est = mesh_points(a.est);
+  nlohmann::json j = {{"metric", "mesh"}, {"estimate", a.est}};
+  if (!a.ref.empty()) {
+    const ChamferResult r = chamfer_distance(est, mesh_points(a.ref), a.est, a.ref);
+    j["reference"] = a.ref;
+    j["est_to_ref"] = distance_json(r.a_to_b);
+    j["ref_to_est"] = distance_json(r.b_to_a);
+    j["chamfer"] = r.chamfer;
+    if (a.json != "-") {
+      std::printf("mesh: %s against %s (nearest vertex each way)\n", a.est.c_str(), a.ref.c_str());
+      print_distances("estimate to reference", r.a_to_b);
+      print_distances("reference to estimate", r.b_to_a);
+      std::printf("symmetric Chamfer (mean of the two means) %.6f m\n", r.chamfer);
+    }
+  } else {
+    std::vector<double> d;
+    d.reserve(est.size());
+    for (const auto& p : est) d.push_back(hallway::surface_distance(*box, p));
+    const DistanceStats s = distance_stats(std::move(d));
+    j["hallway"] = a.hallway_dir;
+    j["to_surfaces"] = distance_json(s);
+    if (a.json != "-") {
+      std::printf("mesh: %s against the true surfaces of the hallway in %s\n", a.est.c_str(), a.hallway_dir.c_str());
+      print_distances("vertex to the nearest wall, floor or ceiling", s);
+    }
+  }
+  if (!a.json_given) return;
+  if (a.json == "-") {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::ofstream out(a.json);
+  if (!out) throw InputError(a.json, "cannot open for writing");
+  out << j.dump(2) << '\n';
+  if (!out) throw InputError(a.json, "write failed");
+}
+
 void add_common(CLI::App& cmd, CommonArgs& a, const std::string& first, const std::string& first_help,
                 bool association) {
   cmd.add_option(first, a.gt, first_help)->required();
@@ -396,7 +459,7 @@ void add_common(CLI::App& cmd, CommonArgs& a, const std::string& first, const st
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
-  CLI::App* eval = app.add_subcommand("eval", "Trajectory metrics: APE, RPE, waypoint error");
+  CLI::App* eval = app.add_subcommand("eval", "Trajectory metrics (APE, RPE, waypoint error) and model distances (mesh)");
   eval->require_subcommand(1);
   const std::string gt_help = "Ground truth: TUM file, 7-Scenes folder (frame-N.pose.txt) or Redwood .log";
 
@@ -417,6 +480,23 @@ void add_eval_command(CLI::App& app) {
   c = eval->add_subcommand("waypoints", "Error at known positions: WAYPOINTS lines 'frame_index x y z'");
   add_common(*c, *wp, "WAYPOINTS", "Waypoint file: 'frame_index x y z' per line, '#' comments", false);
   c->callback([wp] { run_waypoints(*wp); });
+
+  auto mesh = std::make_shared<MeshEvalArgs>();
+  c = eval->add_subcommand("mesh",
+                           "Model distance: EST.ply against REF.ply (nearest vertex each way, symmetric Chamfer = mean "
+                           "of the two means) or against the true surfaces of a synthetic hallway (--hallway)");
+  c->add_option("EST", mesh->est, "Mesh to evaluate (binary PLY, e.g. ifs run's mesh.ply or ifs mesh's output)")
+      ->required();
+  c->add_option("REF", mesh->ref, "Reference mesh (binary PLY) in the same frame (see ifs mesh --align-to)");
+  c->add_option("--hallway", mesh->hallway_dir,
+                "Folder written by `ifs synth hallway` (hallway.json): distances of EST's vertices to its walls, "
+                "floor and ceiling instead of a reference mesh; EST must be in the hallway frame");
+  c->add_option_function<std::string>(
+       "--json", [mesh](const std::string& f) { mesh->json_given = true, mesh->json = f.empty() ? "-" : f; },
+       "Write the figures as JSON to FILE (without FILE: print them as JSON instead of text)")
+      ->expected(0, 1)
+      ->type_name("FILE");
+  c->callback([mesh] { run_mesh_eval(*mesh); });
 }
 
 }  // namespace ifs::cli

@@ -20,6 +20,7 @@ constexpr AddCommand kCommands[] = {
     ifs::cli::add_info_command,
     ifs::cli::add_convert_command,
     ifs::cli::add_record_command,
+    ifs::cli::add_mesh_command,
     ifs::cli::add_eval_command,
     ifs::cli::add_compare_command,
     ifs::cli::add_demo_command,
