@@ -36,6 +36,7 @@ struct MeshArgs {
   std::size_t every = 1;
   double voxel_m = 0.0, truncation_m = 0.0, min_voxel_m = PipelineConfig{}.mesh_min_voxel_m;
   double max_diff_s = 0.02;
+  int pixel_step = PipelineConfig{}.mesh_pixel_step;
   bool quiet = false;
   SourceOptions source;
 };
@@ -82,7 +83,7 @@ void run_mesh(const MeshArgs& a) {
     while (std::optional<Frame> f = src->next()) {
       frames.push_back(f->timestamp_s, Pose::Identity());
       samples.emplace_back();
-      add_depth_samples(*f, samples.back());
+      add_depth_samples(model_frame(*f, a.pixel_step), samples.back());
       progress.update(frames.size());
     }
   }
@@ -120,7 +121,7 @@ void run_mesh(const MeshArgs& a) {
       if (position++ != picks[next].position) continue;
       if (f->timestamp_s != picks[next].timestamp_s)
         throw InputError(a.input, "frame " + std::to_string(picks[next].position) + " changed between the two reads");
-      if (!f->depth.empty()) volume.integrate(*f, picks[next].T_world_camera);
+      if (!f->depth.empty()) volume.integrate(model_frame(*f, a.pixel_step), picks[next].T_world_camera);
       progress.update(++next);
     }
   }
@@ -171,6 +172,9 @@ void add_mesh_command(CLI::App& app) {
   cmd->add_option("--min-voxel", a->min_voxel_m, "Smallest voxel the depth-range rule may pick [m] (`ifs run`'s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--pixel-step", a->pixel_step, "Fuse every k-th pixel in u and v (`ifs run --mesh-pixel-step`)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
   cmd->add_option("--max-diff", a->max_diff_s, "Timestamp association window [s]")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   add_source_options(*cmd, a->source);

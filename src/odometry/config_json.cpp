@@ -72,7 +72,8 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"loop_every", c.backend.loop_every},
                             {"loop_min_inliers", c.backend.verify.min_inliers},
                             {"model", c.map ? c.model : std::string("none")},
-                            {"mesh_voxel_m", c.mesh_voxel_m}};
+                            {"mesh_voxel_m", c.mesh_voxel_m},
+                            {"mesh_pixel_step", c.mesh_pixel_step}};
   return j.dump();
 }
 

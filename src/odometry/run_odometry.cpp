@@ -212,7 +212,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
         rec.trajectory.push_back(k.frame.timestamp_s, k.T_world_camera);
       }
       // Models made at the final poses keep the keyframes' pixels until then.
-      if (mesh || (graph && rec.map)) keyframe_frames.push_back(k.frame);
+      if (mesh || (graph && rec.map)) keyframe_frames.push_back(model_frame(k.frame, config.mesh_pixel_step));
       k.frame.color = {};  // the pixels are fused: keep the record small
       k.frame.depth = {};
       k.frame.storage.reset();

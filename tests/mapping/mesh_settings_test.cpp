@@ -45,3 +45,57 @@ TEST(MeshSettings, FewSamplesFallBackToTheRoomScaleRange) {
 
 }  // namespace
 }  // namespace ifs
+
+namespace ifs {
+namespace {
+
+// A 641x481 frame (odd sizes: the last row and column are kept) whose depth and colour encode
+// their pixel position, with an unregistered colour camera.
+Frame position_frame() {
+  FramePixels px;
+  px.color = Image<std::uint8_t>(641, 481, 3);
+  px.depth_raw = Image<std::uint16_t>(641, 481, 1);
+  for (int v = 0; v < 481; ++v)
+    for (int u = 0; u < 641; ++u) {
+      px.depth_raw(u, v) = std::uint16_t(1000 + u + 641 * (v % 50));
+      for (int c = 0; c < 3; ++c) px.color(u, v, c) = std::uint8_t((u + 7 * v + 50 * c) % 251);
+    }
+  PinholeIntrinsics k;
+  k.fx = 585, k.fy = 587, k.cx = 320.25, k.cy = 240.75, k.width = 641, k.height = 481;
+  Frame f = make_owning_frame(std::move(px), ColorOrder::kBGR, 0.001, k, 17, 1.25);
+  f.color_intrinsics = k;
+  f.color_intrinsics.fx = 525;
+  return f;
+}
+
+TEST(ModelFrame, KeepsEveryKthPixelWithIntrinsicsThatSeeTheSameRays) {
+  const Frame f = position_frame();
+  const Frame m = model_frame(f, 2);
+  EXPECT_EQ(m.index, 17u);
+  EXPECT_EQ(m.timestamp_s, 1.25);
+  EXPECT_EQ(m.color_order, ColorOrder::kBGR);
+  ASSERT_TRUE(m.owning());
+  ASSERT_EQ(m.depth.width(), 321);
+  ASSERT_EQ(m.depth.height(), 241);
+  ASSERT_EQ(m.color.width, 321);
+  ASSERT_EQ(m.color.height, 241);
+  EXPECT_EQ(m.intrinsics.width, 321);
+  EXPECT_EQ(m.intrinsics.height, 241);
+  for (int v = 0; v < 241; v += 7)
+    for (int u = 0; u < 321; u += 5) {
+      ASSERT_EQ(m.depth.raw(u, v), f.depth.raw(2 * u, 2 * v)) << u << "," << v;
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(m.color(u, v, c), f.color(2 * u, 2 * v, c));
+      // Pixel (u, v) of the model frame and (2u, 2v) of the frame are the same ray.
+      const Eigen::Vector3d a = m.intrinsics.back_project(u, v, 1.0), b = f.intrinsics.back_project(2 * u, 2 * v, 1.0);
+      ASSERT_NEAR((a - b).norm(), 0.0, 1e-12);
+      const Eigen::Vector3d ca = m.color_intrinsics.back_project(u, v, 1.0);
+      const Eigen::Vector3d cb = f.color_intrinsics.back_project(2 * u, 2 * v, 1.0);
+      ASSERT_NEAR((ca - cb).norm(), 0.0, 1e-12);
+    }
+  EXPECT_FALSE(m.color_registered());
+  EXPECT_EQ(model_frame(f, 1).depth.raw.data, f.depth.raw.data);  // step 1: the frame itself
+  EXPECT_THROW(model_frame(f, 0), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace ifs

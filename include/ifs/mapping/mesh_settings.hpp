@@ -6,14 +6,53 @@
 #pragma once
 
 #include <algorithm>
+#include <type_traits>
 #include <cstddef>
 #include <utility>
 #include <vector>
 
+#include <ifs/core/error.hpp>
 #include <ifs/core/frame.hpp>
+#include <ifs/core/image.hpp>
 #include <ifs/mapping/tsdf.hpp>
 
 namespace ifs {
+
+/// The pixels a model keeps of a keyframe until it is fused at its final pose: every `step`-th
+/// pixel of the depth and the colour in u and v, with intrinsics to match (pixel (u, v) of the
+/// result is pixel (step u, step v) of `frame`; depth values are never mixed across an edge).
+/// The result owns its pixels; step 1 gives `frame` itself. Throws InvalidArgument for step < 1.
+inline Frame model_frame(const Frame& frame, int step) {
+  if (step < 1) throw InvalidArgument("model_frame: the pixel step must be at least 1");
+  if (step == 1) return frame;
+  const auto scaled = [step](PinholeIntrinsics k, int w, int h) {
+    if (!k.valid()) return k;
+    k.fx /= step, k.fy /= step, k.cx /= step, k.cy /= step;
+    k.width = w, k.height = h;
+    return k;
+  };
+  const auto every = [step](auto view) {
+    using T = std::remove_const_t<std::remove_reference_t<decltype(*view.data)>>;
+    Image<T> out((view.width + step - 1) / step, (view.height + step - 1) / step, view.channels);
+    for (int v = 0; v < out.height(); ++v)
+      for (int u = 0; u < out.width(); ++u)
+        for (int c = 0; c < view.channels; ++c) out(u, v, c) = view(u * step, v * step, c);
+    return out;
+  };
+  FramePixels px;
+  if (!frame.color.empty()) px.color = every(frame.color);
+  if (frame.depth.is_raw())
+    px.depth_raw = every(frame.depth.raw);
+  else if (!frame.depth.metres.empty())
+    px.depth_m = every(frame.depth.metres);
+  const int w = frame.depth.empty() ? 0 : (frame.depth.width() + step - 1) / step;
+  const int h = frame.depth.empty() ? 0 : (frame.depth.height() + step - 1) / step;
+  Frame out = make_owning_frame(std::move(px), frame.color_order, frame.depth.metres_per_unit,
+                                scaled(frame.intrinsics, w, h), frame.index, frame.timestamp_s);
+  out.color_intrinsics = scaled(frame.color_intrinsics, (frame.color.width + step - 1) / step,
+                                (frame.color.height + step - 1) / step);
+  return out;
+}
 
 /// Appends the valid depths [m] of every 8th pixel (in u and v) of `frame` to `samples`.
 inline void add_depth_samples(const Frame& frame, std::vector<float>& samples) {

@@ -99,6 +99,10 @@ struct PipelineConfig {
   double mesh_voxel_m = 0.0;
   double mesh_truncation_m = 0.0;
   double mesh_min_voxel_m = 0.02;
+  /// Every k-th pixel (in u and v) of the keyframes is kept for a model made at the final poses
+  /// (model_frame in mapping/mesh_settings.hpp). 2: a quarter of the pixels' memory, and at
+  /// 4 m one kept pixel of a 640x480 Kinect frame spans 1.5 cm, under the 2 cm voxel.
+  int mesh_pixel_step = 2;
   bool full_matrix = false;  ///< also register every frame to each of the N before it (matrix.csv)
   /// Threads a run may use (0: all cores). With more than one, the back-end works on its own
   /// thread beside the front-end and the mesh is integrated on all of them; the output is the
