@@ -228,6 +228,9 @@ void add_run_command(CLI::App& app) {
       },
       "Odometry alone: no local edges, loops, re-joining or optimisation (trajectory.tum is the front-end's)");
   cmd->add_flag_callback("--no-loops", [a] { a->config.backend.loops = false; }, "No loop closure");
+  cmd->add_flag_callback("--loops", [a] { a->config.backend.loops = a->config.backend.optimize = true; },
+                         "Loop closure and pose-graph optimisation on (after --preset paper, which turns the back-end off: "
+                         "the seed's loop-closing rows)");
   cmd->add_flag_callback("--no-rejoin", [a] { a->config.backend.rejoin = false; },
                          "Broken segments are not re-joined (each stays its own piece)");
   cmd->add_flag_callback("--no-optimize", [a] { a->config.backend.optimize = false; },
@@ -276,6 +279,10 @@ void add_run_command(CLI::App& app) {
                   "The mesh's TSDF voxel [m] (0: from the keyframes' depth range, at least 0.02)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--mesh-pixel-step", a->config.mesh_pixel_step,
+                  "Every k-th pixel (in u and v) of the keyframes is kept for the model until the final poses")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
   cmd->add_flag("--full-matrix", a->config.full_matrix,
                 "Also register every frame to each of the N before it: matrix.csv (slow; for histogram pictures)");
   cmd->add_option("--threads", a->config.threads,
