@@ -67,3 +67,9 @@ if(TARGET opencv_rgbd)
 else()
   message(STATUS "ifs: OpenCV's rgbd module not found, ifs_bench_registration is not built")
 endif()
+
+# Resident memory over a 10,000-frame stream with the mapping back-end (a plain program).
+add_executable(ifs_bench_backend_memory ${CMAKE_CURRENT_SOURCE_DIR}/bench_backend_memory.cpp)
+target_link_libraries(ifs_bench_backend_memory PRIVATE ifs::odometry)
+target_compile_definitions(ifs_bench_backend_memory PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
+ifs_target_warnings(ifs_bench_backend_memory)

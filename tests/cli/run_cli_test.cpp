@@ -84,6 +84,23 @@ TEST(RunCli, TheModelIsSelectableAndTheBackEndCanBeTurnedOff) {
   EXPECT_EQ(j["parameters"]["model"], "none");
 }
 
+TEST(RunCli, ThePaperPresetHasNoBackEndUnlessLoopsAreAskedFor) {
+  const fs::path paper = scratch("run-paper"), loops = scratch("run-paper-loops");
+  const std::string args = " --last 29 --quiet --model none --preset paper";
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --out " + q(paper)).exit_code, 0);
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --loops --loop-every 40 --out " + q(loops)).exit_code, 0);
+  EXPECT_FALSE(fs::exists(paper / "loops.csv"));
+  EXPECT_TRUE(fs::exists(loops / "loops.csv"));
+  EXPECT_TRUE(fs::exists(loops / "graph.g2o"));
+  std::ifstream js(loops / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  ASSERT_TRUE(j.contains("backend"));
+  EXPECT_EQ(j["parameters"]["backend_loops"], true) << j["parameters"].dump();
+  EXPECT_EQ(j["parameters"]["backend_optimize"], true);
+  EXPECT_EQ(j["parameters"]["backend_local_edges"], 0);  // the preset's, kept
+  EXPECT_EQ(j["parameters"]["loop_every"], 40);
+}
+
 TEST(RunCli, SameInputSameOutput) {
   const fs::path a = scratch("run-det-a"), b = scratch("run-det-b");
   const std::string args = " --last 39 --no-map --quiet --selector ifs";
