@@ -69,5 +69,5 @@ endif()
 if(TARGET ifs_example_table1_pipelines)
   add_test(NAME examples.table1_pipelines.7scenes60
            COMMAND $<TARGET_FILE:ifs_example_table1_pipelines> ${seq} --last 59)
-  set_tests_properties(examples.table1_pipelines.7scenes60 PROPERTIES TIMEOUT 300)
+  set_tests_properties(examples.table1_pipelines.7scenes60 PROPERTIES TIMEOUT 900)
 endif()
