@@ -23,9 +23,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A file in this test binary's g2o scratch folder (test::scratch, emptied once per run).
+/// A file in the running test's own scratch folder (test::scratch, emptied when the test first
+/// asks): ctest runs the tests of this binary as parallel processes, so a folder shared by the
+/// binary would be emptied by one test while another writes into it.
 fs::path scratch(const std::string& name) {
-  static const fs::path dir = test::scratch("g2o");
+  static std::string test_name;
+  static fs::path dir;
+  const std::string current = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  if (current != test_name) test_name = current, dir = test::scratch("g2o-" + current);
   return dir / name;
 }
 
