@@ -188,6 +188,9 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     backend_worker.emplace(
         [&](BackendJob& j) {
           const auto t0 = Clock::now();
+          // A lazy cloud's maker holds the frame's pixels until it runs: made now (the maker is
+          // then dropped), a keyframe the graph keeps costs its features and cloud, not its pixels.
+          j.features->prepared_cloud();
           graph->add(j.event, std::move(j.features));
           backend_s += seconds_since(t0);
         },

@@ -35,12 +35,16 @@ struct FrameData : FrameFeatures {
   std::shared_ptr<const Frame> frame;          ///< the frame itself, for matchers that track in the images (KLT)
 
   /// `cloud`, else the lazy one (made now on first use; safe to call from several threads);
-  /// null when the frame has neither.
+  /// null when the frame has neither. The maker is dropped once it has run, and with it the
+  /// frame's pixels it holds.
   const PreparedCloud* prepared_cloud() const {
     if (cloud) return cloud.get();
-    if (!lazy_cloud || !lazy_cloud->make) return nullptr;
+    if (!lazy_cloud) return nullptr;
     LazyCloud& l = *lazy_cloud;
-    std::call_once(l.once, [&l] { l.cloud = l.make(); });
+    std::call_once(l.once, [&l] {
+      if (l.make) l.cloud = l.make();
+      l.make = nullptr;
+    });
     return l.cloud.get();
   }
 };
