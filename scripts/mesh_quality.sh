@@ -8,12 +8,12 @@
 #      ground-truth poses and at their estimated poses (SE(3)-aligned), each against the true
 #      surfaces: median / p95 vertex distance.
 # Usage: scripts/mesh_quality.sh [OUT_DIR]   (default out/mesh-quality)
-# Environment: IFS (the ifs binary, default build/bin/ifs), IFS_DATA_DIR (default ../shared/data),
+# Environment: IFS_BIN (the ifs binary, default build/bin/ifs; not IFS, the shell's field separator), IFS_DATA_DIR (default ../shared/data),
 #   HALLWAY (an existing `ifs synth hallway --trial slow1 --length 44` folder; else it is
 #   rendered into OUT_DIR, which takes long: 1320 frames with motion blur; the README figures
 #   used `ifs synth hallway --trial slow1 --variant sparse --seed 13 --length 44`).
 set -euo pipefail
-IFS_BIN=${IFS:-build/bin/ifs}
+IFS_BIN=${IFS_BIN:-build/bin/ifs}
 DATA=${IFS_DATA_DIR:-../shared/data}
 OUT=${1:-out/mesh-quality}
 SEQ="$DATA/7scenes-seq"
