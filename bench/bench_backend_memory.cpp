@@ -9,6 +9,7 @@
 // back-end off (odometry alone, no model) for comparison.
 //
 //   ifs_bench_backend_memory [DATA_DIR] [--passes P] [--only defaults|odometry]
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -19,11 +20,19 @@
 #include <string>
 #include <vector>
 
+#include <ifs/mapping/mesh_settings.hpp>
 #include <ifs/odometry/odometry.hpp>
 
 namespace {
 
 using namespace ifs;
+
+// The heap the program holds [MB] (glibc's mallinfo2: bytes in allocated chunks, mmapped ones
+// included): the live data, without what the allocator keeps free inside the resident set.
+double heap_mb() {
+  const struct mallinfo2 m = mallinfo2();
+  return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+}
 
 // Resident set size [MB] from /proc/self/statm.
 double rss_mb() {
@@ -44,6 +53,12 @@ class RepeatedSource : public FrameSource {
       if (!src_) src_ = open_input(input_, config_);
       if (std::optional<Frame> f = src_->next()) {
         if (pass_ == 0) per_pass_ = std::max(per_pass_, f->index + 1), duration_ = std::max(duration_, f->timestamp_s);
+        if (!model_pixel_bytes_) {
+          const Frame m = model_frame(*f, PipelineConfig{}.mesh_pixel_step);
+          model_pixel_bytes_ = std::size_t(m.color.width) * std::size_t(m.color.height) * std::size_t(m.color.channels) +
+                               std::size_t(m.depth.width()) * std::size_t(m.depth.height()) *
+                                   (m.depth.is_raw() ? sizeof(std::uint16_t) : sizeof(float));
+        }
         f->index += pass_ * per_pass_;
         f->timestamp_s += double(pass_) * (duration_ + 1.0);
         return f;
@@ -55,11 +70,13 @@ class RepeatedSource : public FrameSource {
   }
   std::string kind() const override { return "repeated " + input_; }
   double fps() const override { return src_ ? src_->fps() : 0.0; }
+  /// Bytes of one frame as a model keyframe keeps it (model_frame at the default pixel step).
+  std::size_t model_pixel_bytes() const noexcept { return model_pixel_bytes_; }
 
  private:
   std::string input_;
   SourceConfig config_;
-  std::size_t passes_, pass_ = 0, per_pass_ = 0;
+  std::size_t passes_, pass_ = 0, per_pass_ = 0, model_pixel_bytes_ = 0;
   double duration_ = 0.0;
   std::unique_ptr<FrameSource> src_;
 };
@@ -69,33 +86,46 @@ void run(const std::string& name, const std::string& input, std::size_t passes, 
   std::size_t keyframes = 0;
   struct Sample {
     std::size_t frames, keyframes;
-    double rss;
+    double rss, heap;
   };
   std::vector<Sample> samples;
   OdometryCallbacks cb;
   cb.step = [&](const StepOutput& o) { keyframes += o.keyframes.size(); };
   cb.progress = [&](std::size_t done, std::optional<std::size_t>) {
     if (done % 1000 == 0) {
-      samples.push_back({done, keyframes, rss_mb()});
-      std::fprintf(stderr, "%s: %zu frames, %zu keyframes, %.1f MB\n", name.c_str(), done, keyframes, rss_mb());
+      samples.push_back({done, keyframes, rss_mb(), heap_mb()});
+      std::fprintf(stderr, "%s: %zu frames, %zu keyframes, RSS %.1f MB, heap %.1f MB\n", name.c_str(), done, keyframes,
+                   samples.back().rss, samples.back().heap);
     }
   };
   const OdometryRun r = run_odometry(src, config, cb);
-  std::printf("\n### %s (%zu passes)\n\n| frames | keyframes | RSS MB |\n|---|---|---|\n", name.c_str(), passes);
-  for (const Sample& s : samples) std::printf("| %zu | %zu | %.1f |\n", s.frames, s.keyframes, s.rss);
+  std::printf("\n### %s (%zu passes)\n\n| frames | keyframes | RSS MB | heap MB |\n|---|---|---|---|\n", name.c_str(),
+              passes);
+  for (const Sample& s : samples) std::printf("| %zu | %zu | %.1f | %.1f |\n", s.frames, s.keyframes, s.rss, s.heap);
   if (samples.size() >= 2) {
     const Sample& a = samples[1];  // after the first 2000 frames: the process and the window are warm
     const Sample& b = samples.back();
-    const double per_kf = b.keyframes > a.keyframes ? (b.rss - a.rss) * 1024.0 * 1024.0 / double(b.keyframes - a.keyframes) : 0.0;
-    std::printf("\ngrowth from %zu to %zu frames: %+.1f MB over %zu keyframes = %.0f bytes per keyframe\n", a.frames,
-                b.frames, b.rss - a.rss, b.keyframes - a.keyframes, per_kf);
+    const double n = double(b.keyframes > a.keyframes ? b.keyframes - a.keyframes : 1);
+    std::printf("\ngrowth from %zu to %zu frames over %zu keyframes: RSS %+.1f MB = %.0f bytes per keyframe, heap %+.1f MB = "
+                "%.0f bytes per keyframe\n",
+                a.frames, b.frames, b.keyframes - a.keyframes, b.rss - a.rss, (b.rss - a.rss) * 1048576.0 / n,
+                b.heap - a.heap, (b.heap - a.heap) * 1048576.0 / n);
   }
   if (r.backend && !r.keyframes.empty()) {
     const double kf = double(r.keyframes.size());
-    std::printf("stated: graph's features and clouds %.0f bytes per keyframe, the graph itself %.0f bytes per keyframe, "
-                "%zu pieces, %zu optimisations\n",
-                double(r.backend->keyframe_bytes) / kf, double(r.backend->graph_bytes) / kf, r.backend->pieces,
-                r.backend->optimizations);
+    const double features = double(r.backend->keyframe_bytes) / kf, graph = double(r.backend->graph_bytes) / kf;
+    const double pixels = r.mesh_stats || r.map ? double(src.model_pixel_bytes()) : 0.0;
+    std::printf("stated per keyframe: features and cloud %.0f + the graph itself (nodes, edges, appearance index, "
+                "candidates) %.0f + model pixels %.0f = %.0f bytes; %zu pieces, %zu optimisations\n",
+                features, graph, pixels, features + graph + pixels, r.backend->pieces, r.backend->optimizations);
+    // The run's own records, which grow with the frames (frames.csv, windows.csv, keyframes.txt rows).
+    std::size_t records = r.frames.capacity() * sizeof(FrameRecord) + r.keyframes.capacity() * sizeof(KeyframeEvent) +
+                          r.windows.capacity() * sizeof(WindowRecord) + r.breaks.capacity() * sizeof(TrackingBreak);
+    for (const KeyframeEvent& k : r.keyframes) records += k.registration.inlier_indices.capacity() * sizeof(int);
+    for (const WindowRecord& w : r.windows)
+      records += w.frame_indices.capacity() * sizeof(std::size_t) + w.inliers.capacity() * sizeof(int) +
+                 w.valid.capacity() / 8;
+    std::printf("the run's records (frames, windows, keyframe events): %.0f bytes per keyframe\n", double(records) / kf);
   }
   if (r.mesh_stats) std::printf("mesh: %zu keyframes fused, volume %.1f MB\n", r.mesh_stats->keyframes,
                                 double(r.mesh_stats->memory_bytes) / (1024.0 * 1024.0));
