@@ -8,7 +8,7 @@
 // graph, plus the model's pixels). Configurations: the defaults (back-end and mesh), and the
 // back-end off (odometry alone, no model) for comparison.
 //
-//   ifs_bench_backend_memory [DATA_DIR] [--passes P] [--only defaults|odometry]
+//   ifs_bench_backend_memory [DATA_DIR] [--passes P] [--only defaults|odometry] [--threads N]
 #include <malloc.h>
 #include <unistd.h>
 
@@ -138,13 +138,15 @@ int main(int argc, char** argv) {
   std::string data = std::getenv("IFS_DATA_DIR") ? std::getenv("IFS_DATA_DIR") : IFS_BENCH_DATA_DIR;
   std::size_t passes = 10;
   std::string only;
+  unsigned threads = PipelineConfig{}.threads;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--passes" && i + 1 < argc) passes = std::size_t(std::max(1L, std::atol(argv[++i])));
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--threads" && i + 1 < argc) threads = unsigned(std::max(0L, std::atol(argv[++i])));
     else if (!a.empty() && a[0] != '-') data = a;
     else {
-      std::fprintf(stderr, "usage: ifs_bench_backend_memory [DATA_DIR] [--passes P] [--only defaults|odometry]\n");
+      std::fprintf(stderr, "usage: ifs_bench_backend_memory [DATA_DIR] [--passes P] [--only defaults|odometry] [--threads N]\n");
       return 2;
     }
   }
@@ -152,7 +154,11 @@ int main(int argc, char** argv) {
   try {
     std::printf("# 7scenes-seq x %zu, pixels per kept model keyframe: every %d-th in u and v\n", passes,
                 PipelineConfig{}.mesh_pixel_step);
-    if (only.empty() || only == "defaults") run("defaults", input, passes, PipelineConfig{});
+    if (only.empty() || only == "defaults") {
+      PipelineConfig c;
+      c.threads = threads;
+      run("defaults", input, passes, c);
+    }
     if (only.empty() || only == "odometry") {
       PipelineConfig c;
       c.backend.loops = c.backend.rejoin = c.backend.optimize = false;

@@ -72,6 +72,12 @@ class OrderedWorker {
     jobs_.push_back(std::move(job));
     ready_.notify_one();
   }
+  /// Jobs pushed and not yet finished (0 when not threaded).
+  std::size_t pending() {
+    if (!thread_.joinable()) return 0;
+    std::lock_guard<std::mutex> lock(m_);
+    return jobs_.size();
+  }
   /// Waits for every job; rethrows the first exception a job threw.
   void finish() {
     stop();
@@ -205,6 +211,12 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
           if (r->frame_index == k.frame.index) f = r;
         if (!f) f = p.store.add(k.frame);  // (never: keyframes leave the pipeline within its buffer)
         rec.backend->odometry.push_back(k.frame.timestamp_s, k.T_world_camera);
+        // A queued keyframe whose cloud is not made yet holds its frame's pixels (the lazy
+        // cloud's maker): when the back-end lags, the front-end makes the cloud itself, so that
+        // at most kPixelJobs queued keyframes hold pixels (1.5 MB each at 640x480), the rest their
+        // features and cloud. The cloud is the same whichever thread makes it.
+        constexpr std::size_t kPixelJobs = 4;
+        if (backend_worker->pending() >= kPixelJobs) f->prepared_cloud();
         BackendJob job{k, std::move(f)};
         job.event.frame.color = {};
         job.event.frame.depth = {};
