@@ -36,9 +36,9 @@ KeyframeGraph<FrameData>::Optimize make_optimizer() {
 #endif
 }
 
-std::size_t feature_bytes(const FrameData& f) {
-  std::size_t b = f.keypoints.capacity() * sizeof(Eigen::Vector2f) + f.points.capacity() * sizeof(Eigen::Vector3d) +
-                  f.descriptors.bytes.capacity() + f.descriptors.floats.capacity() * sizeof(float);
+// A kept keyframe's bytes: its features and its prepared cloud.
+std::size_t keyframe_bytes(const FrameData& f) {
+  std::size_t b = feature_bytes(f);
   // The prepared cloud (made on first use by dense estimators): points, normals or
   // covariances, and its KD-tree (an index per point, about 16 bytes).
   if (const PreparedCloud* c = f.cloud ? f.cloud.get() : (f.lazy_cloud ? f.lazy_cloud->cloud.get() : nullptr)) {
@@ -248,7 +248,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     matrix_recent.push_back(feats);
     if (matrix_recent.size() > config.window) matrix_recent.pop_front();
   };
-  const std::size_t keep = (p.settings.max_buffer ? p.settings.max_buffer : 4 * p.settings.window_size) + 2;
+  const std::size_t keep = p.settings.buffer_limit() + 2;
 
   const auto start = Clock::now();
   double features_s = 0.0;
@@ -284,7 +284,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     b.pieces = graph->piece_count();
     b.optimizations = graph->optimizations();
     b.graph_bytes = graph->memory_bytes();
-    for (std::size_t i = 0; i < b.graph.nodes.size(); ++i) b.keyframe_bytes += feature_bytes(graph->features(i));
+    for (std::size_t i = 0; i < b.graph.nodes.size(); ++i) b.keyframe_bytes += keyframe_bytes(graph->features(i));
     for (const auto& n : b.graph.nodes) rec.trajectory.push_back(n.timestamp_s, n.T_world_camera);
     if (rec.map)
       for (std::size_t i = 0; i < keyframe_frames.size() && i < b.graph.nodes.size(); ++i)

@@ -386,5 +386,34 @@ TEST(Pipeline, IsDeterministic) {
   }
 }
 
+// The store's bytes are feature_bytes of what it keeps: 12 keypoints (8 bytes), 12 points (24),
+// 12 ORB descriptors (32 bytes each), and nothing once released.
+TEST(Pipeline, TheStoreCountsTheBytesOfTheFeaturesItKeeps) {
+  struct TwelveFeatures {
+    FrameFeatures extract(const Frame&) const {
+      FrameFeatures f;
+      f.keypoints.assign(12, Eigen::Vector2f::Zero());
+      f.points.assign(12, Eigen::Vector3d::Zero());
+      f.descriptors.rows = 12;
+      f.descriptors.cols = 32;
+      f.descriptors.bytes.assign(12 * 32, 0);
+      f.keypoints.shrink_to_fit(), f.points.shrink_to_fit(), f.descriptors.bytes.shrink_to_fit();
+      return f;
+    }
+  };
+  WindowFeatureStore<TwelveFeatures> store;
+  Frame a, b;
+  a.index = 1;
+  b.index = 2;
+  const std::size_t one = 12 * (8 + 24 + 32);
+  EXPECT_EQ(feature_bytes(*store.add(a)), one);
+  store.add(b);
+  EXPECT_EQ(store.bytes(), 2 * one);
+  store.release(1);
+  EXPECT_EQ(store.bytes(), one);
+  store.release(2);
+  EXPECT_EQ(store.bytes(), 0u);
+}
+
 }  // namespace
 }  // namespace ifs

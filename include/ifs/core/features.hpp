@@ -42,6 +42,12 @@ struct FrameFeatures {
   std::size_t size() const noexcept { return points.size(); }
 };
 
+/// Bytes `f` holds in its keypoints, points and descriptors (their capacities).
+inline std::size_t feature_bytes(const FrameFeatures& f) noexcept {
+  return f.keypoints.capacity() * sizeof(Eigen::Vector2f) + f.points.capacity() * sizeof(Eigen::Vector3d) +
+         f.descriptors.bytes.capacity() + f.descriptors.floats.capacity() * sizeof(float);
+}
+
 /// A descriptor match: row `query` of the origin's descriptors to row `train` of the candidate's.
 struct Match {
   int query = 0;

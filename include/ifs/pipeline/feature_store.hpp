@@ -42,12 +42,10 @@ class WindowFeatureStore {
   void release(std::size_t frame_index) { kept_.erase(frame_index); }
   std::size_t size() const noexcept { return kept_.size(); }
 
-  /// Bytes held by the kept features (keypoints, points, descriptors).
+  /// Bytes held by the kept features (keypoints, points, descriptors: feature_bytes).
   std::size_t bytes() const {
     std::size_t b = 0;
-    for (const auto& [i, f] : kept_)
-      b += f->keypoints.size() * sizeof(Eigen::Vector2f) + f->points.size() * sizeof(Eigen::Vector3d) +
-           f->descriptors.bytes.size() + f->descriptors.floats.size() * sizeof(float);
+    for (const auto& [i, f] : kept_) b += feature_bytes(*f);
     return b;
   }
 
