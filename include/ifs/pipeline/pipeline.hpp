@@ -168,9 +168,7 @@ class Pipeline {
     }
   }
 
-  std::size_t max_buffer() const {
-    return settings.max_buffer ? settings.max_buffer : 4 * settings.window_size;
-  }
+  std::size_t max_buffer() const { return settings.buffer_limit(); }
 
   bool is_ready() {
     if (buffer_.empty()) return false;

@@ -21,6 +21,8 @@ struct PipelineSettings {
   std::size_t window_size = 30;      ///< N: frames after the origin it may be registered to
   std::size_t min_features = 10;     ///< a frame with fewer features cannot start a segment
   std::size_t max_buffer = 0;        ///< frames buffered at most before deciding (0: 4 N)
+  /// The frames buffered at most: max_buffer, or 4 N when it is 0.
+  std::size_t buffer_limit() const noexcept { return max_buffer ? max_buffer : 4 * window_size; }
   /// Keyframe events carry the frame's pixels (for map fusion). When false, pixels are dropped
   /// as soon as the features are extracted: memory is then the features of the window only.
   bool keep_keyframe_pixels = true;
