@@ -63,21 +63,21 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
     for (std::size_t i = 0; i < rec.keyframes.size() && i < b.piece_of_keyframe.size(); ++i)
       rec.keyframes[i].piece = b.piece_of_keyframe[i];
     rec.loops.emplace();
-    BackendSummary s;
-    for (const auto& c : b.candidates) {
+    for (const auto& c : b.candidates)
       rec.loops->push_back({c.from_frame_index, c.to_frame_index, c.source, c.score, c.inliers, c.overlap, c.accepted,
                             c.join, c.removed, c.reason});
-      s.loop_candidates += 1;
-      s.loops_accepted += c.accepted && !c.removed && !c.join ? 1 : 0;
-      s.loops_removed += c.removed ? 1 : 0;
-      s.joins += c.accepted && !c.removed && c.join ? 1 : 0;
-    }
-    for (const auto& e : b.graph.edges) s.local_edges += e.kind == EdgeKind::kLocal ? 1 : 0;
+    const BackendRun::Counts n = b.counts();
+    BackendSummary s;
+    s.loop_candidates = n.loop_candidates;
+    s.loops_accepted = n.loops_accepted;
+    s.loops_removed = n.loops_removed;
+    s.joins = n.joins;
+    s.local_edges = n.local_edges;
     s.pieces = b.pieces;
     s.optimizations = b.optimizations;
     s.optimizer = b.optimizer_available;
     s.seconds = b.seconds;
-    s.bytes_per_keyframe = b.graph.nodes.empty() ? 0 : b.keyframe_bytes / b.graph.nodes.size();
+    s.bytes_per_keyframe = b.bytes_per_keyframe();
     s.graph_bytes = b.graph_bytes;
     rec.backend = s;
   }

@@ -150,5 +150,34 @@ TEST(Backend, AcceptedLoopsAgreeWithTheGroundTruth) {
   EXPECT_GT(accepted, 0u);
 }
 
+// run.json's counts: a loop removed by the consistency check is not kept, a join is not a loop.
+TEST(Backend, CountsTellKeptLoopsFromRemovedOnesAndJoins) {
+  BackendRun b;
+  const auto candidate = [](bool accepted, bool join, bool removed) {
+    LoopCandidate c;
+    c.accepted = accepted;
+    c.join = join;
+    c.removed = removed;
+    return c;
+  };
+  b.candidates = {candidate(true, false, false), candidate(true, false, true), candidate(false, false, false),
+                  candidate(true, true, false), candidate(false, true, false)};
+  PoseGraphEdge local;
+  local.kind = EdgeKind::kLocal;
+  PoseGraphEdge odometry;
+  odometry.kind = EdgeKind::kOdometry;
+  b.graph.edges = {odometry, local, local};
+  b.graph.nodes.resize(4);
+  b.keyframe_bytes = 1000;
+  const BackendRun::Counts n = b.counts();
+  EXPECT_EQ(n.loop_candidates, 5u);
+  EXPECT_EQ(n.loops_accepted, 1u);
+  EXPECT_EQ(n.loops_removed, 1u);
+  EXPECT_EQ(n.joins, 1u);
+  EXPECT_EQ(n.local_edges, 2u);
+  EXPECT_EQ(b.bytes_per_keyframe(), 250u);
+  EXPECT_EQ(BackendRun{}.bytes_per_keyframe(), 0u);
+}
+
 }  // namespace
 }  // namespace ifs

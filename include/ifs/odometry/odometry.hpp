@@ -53,6 +53,28 @@ struct BackendRun {
   double seconds = 0.0;                    ///< the back-end's own time (registrations and optimisation)
   std::size_t graph_bytes = 0;             ///< nodes, edges, appearance index
   std::size_t keyframe_bytes = 0;          ///< the keyframes' features and clouds the graph keeps
+
+  /// What became of the candidates and what the graph holds (run.json's backend counts).
+  struct Counts {
+    std::size_t loop_candidates = 0;
+    std::size_t loops_accepted = 0;  ///< kept loop edges: accepted, not removed, not joins
+    std::size_t loops_removed = 0;   ///< accepted, then removed by the consistency check
+    std::size_t joins = 0;           ///< kept joins of broken segments
+    std::size_t local_edges = 0;
+  };
+  Counts counts() const {
+    Counts c;
+    for (const LoopCandidate& l : candidates) {
+      ++c.loop_candidates;
+      c.loops_accepted += l.accepted && !l.removed && !l.join ? 1 : 0;
+      c.loops_removed += l.removed ? 1 : 0;
+      c.joins += l.accepted && !l.removed && l.join ? 1 : 0;
+    }
+    for (const PoseGraphEdge& e : graph.edges) c.local_edges += e.kind == EdgeKind::kLocal ? 1 : 0;
+    return c;
+  }
+  /// The features and cloud kept per keyframe, on average [bytes].
+  std::size_t bytes_per_keyframe() const { return graph.nodes.empty() ? 0 : keyframe_bytes / graph.nodes.size(); }
 };
 
 /// Everything a run produced.
