@@ -125,6 +125,22 @@ TEST(RunCli, TheBackEndOnItsOwnThreadGivesTheSameOutput) {
   EXPECT_NE(run_ifs("run " + q(data("7scenes-seq")) + " --last 9 --threads -1 --out " + q(a)).exit_code, 0);
 }
 
+TEST(RunCli, KltWithTheBackEndOnItsOwnThreadGivesTheSameOutputAndCountsTheKeptImages) {
+  // KLT tracks between keyframes in their images: the back-end keeps each keyframe's frame, and
+  // run.json's bytes per keyframe says so (640x480 RGB and 16-bit depth: 1,536,000 bytes).
+  const fs::path a = scratch("run-klt-threads-1"), b = scratch("run-klt-threads-2");
+  const std::string args = " --last 299 --model none --quiet --correspondence klt";
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 1 --out " + q(a)).exit_code, 0);
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 2 --out " + q(b)).exit_code, 0);
+  const std::string loops = slurp(a / "loops.csv");
+  EXPECT_NE(loops.find(",1,0,"), std::string::npos) << "no accepted loop: the back-end had nothing to do\n" << loops;
+  EXPECT_EQ(loops, slurp(b / "loops.csv"));
+  EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum"));
+  EXPECT_EQ(slurp(a / "graph.g2o"), slurp(b / "graph.g2o"));
+  const nlohmann::json run = nlohmann::json::parse(slurp(a / "run.json"));
+  EXPECT_GT(run["backend"]["bytes_per_keyframe"].get<std::size_t>(), 1536000u);
+}
+
 // windows.csv rows as columns (the histogram and checks columns hold no commas).
 std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
   std::ifstream in(p);
