@@ -110,33 +110,32 @@ TEST(RunCli, SameInputSameOutput) {
   EXPECT_EQ(slurp(a / "windows.csv"), slurp(b / "windows.csv"));
 }
 
-TEST(RunCli, TheBackEndOnItsOwnThreadGivesTheSameOutput) {
-  // The first 300 frames of 7-Scenes hold the first loops (near frames 240-280).
-  const fs::path a = scratch("run-threads-1"), b = scratch("run-threads-2");
-  const std::string args = " --last 299 --model none --quiet";
-  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 1 --out " + q(a)).exit_code, 0);
-  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 2 --out " + q(b)).exit_code, 0);
+// Runs the first 300 frames of 7-Scenes (they hold the first loops, near frames 240-280) with
+// `args` on one thread and on two; expects an accepted loop and the same outputs. Returns the
+// one-thread run's folder.
+fs::path expect_the_same_output_on_one_and_two_threads(const std::string& name, const std::string& args) {
+  const fs::path a = scratch(name + "-threads-1"), b = scratch(name + "-threads-2");
+  const std::string common = " --last 299 --model none --quiet " + args;
+  EXPECT_EQ(run_ifs("run " + q(data("7scenes-seq")) + common + " --threads 1 --out " + q(a)).exit_code, 0);
+  EXPECT_EQ(run_ifs("run " + q(data("7scenes-seq")) + common + " --threads 2 --out " + q(b)).exit_code, 0);
   const std::string loops = slurp(a / "loops.csv");
   EXPECT_NE(loops.find(",1,0,"), std::string::npos) << "no accepted loop: the back-end had nothing to do\n" << loops;
   EXPECT_EQ(loops, slurp(b / "loops.csv"));
   EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum"));
   EXPECT_EQ(slurp(a / "graph.g2o"), slurp(b / "graph.g2o"));
   EXPECT_EQ(slurp(a / "keyframes.txt"), slurp(b / "keyframes.txt"));
+  return a;
+}
+
+TEST(RunCli, TheBackEndOnItsOwnThreadGivesTheSameOutput) {
+  const fs::path a = expect_the_same_output_on_one_and_two_threads("run", "");
   EXPECT_NE(run_ifs("run " + q(data("7scenes-seq")) + " --last 9 --threads -1 --out " + q(a)).exit_code, 0);
 }
 
 TEST(RunCli, KltWithTheBackEndOnItsOwnThreadGivesTheSameOutputAndCountsTheKeptImages) {
   // KLT tracks between keyframes in their images: the back-end keeps each keyframe's frame, and
   // run.json's bytes per keyframe says so (640x480 RGB and 16-bit depth: 1,536,000 bytes).
-  const fs::path a = scratch("run-klt-threads-1"), b = scratch("run-klt-threads-2");
-  const std::string args = " --last 299 --model none --quiet --correspondence klt";
-  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 1 --out " + q(a)).exit_code, 0);
-  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + args + " --threads 2 --out " + q(b)).exit_code, 0);
-  const std::string loops = slurp(a / "loops.csv");
-  EXPECT_NE(loops.find(",1,0,"), std::string::npos) << "no accepted loop: the back-end had nothing to do\n" << loops;
-  EXPECT_EQ(loops, slurp(b / "loops.csv"));
-  EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum"));
-  EXPECT_EQ(slurp(a / "graph.g2o"), slurp(b / "graph.g2o"));
+  const fs::path a = expect_the_same_output_on_one_and_two_threads("run-klt", "--correspondence klt");
   const nlohmann::json run = nlohmann::json::parse(slurp(a / "run.json"));
   EXPECT_GT(run["backend"]["bytes_per_keyframe"].get<std::size_t>(), 1536000u);
 }
