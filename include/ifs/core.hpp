@@ -12,4 +12,5 @@
 #include <ifs/core/frame.hpp>
 #include <ifs/core/image.hpp>
 #include <ifs/core/pose.hpp>
+#include <ifs/core/threads.hpp>
 #include <ifs/core/trajectory.hpp>

@@ -26,6 +26,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
+#include <ifs/core/threads.hpp>
 #include <ifs/sim/hallway.hpp>
 #include <ifs/io/tum_io.hpp>
 
@@ -282,7 +283,7 @@ void run_synth_hallway(const SynthHallwayArgs& a) {
       ++done;
     }
   };
-  unsigned threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = resolve_threads(a.threads);
   threads = unsigned(std::min<std::size_t>(threads, n));
   std::vector<std::thread> pool;
   for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);

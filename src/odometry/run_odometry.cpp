@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include <ifs/core/threads.hpp>
 #include <ifs/mapping/mesh_settings.hpp>
 #include <ifs/odometry/odometry.hpp>
 #ifdef IFS_HAVE_CERES
@@ -133,10 +134,6 @@ class OrderedWorker {
   std::thread thread_;
 };
 
-unsigned thread_count(unsigned requested) {
-  return requested > 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
-}
-
 // The mesh model: the keyframes integrated into a TSDF at their final poses, with the settings
 // the shared rule picks from their depths (mapping/mesh_settings.hpp; `ifs mesh` uses it too).
 void make_mesh(OdometryRun& rec, const PipelineConfig& config, const std::vector<Frame>& frames,
@@ -144,7 +141,7 @@ void make_mesh(OdometryRun& rec, const PipelineConfig& config, const std::vector
   std::vector<float> depths;
   for (const Frame& f : frames) add_depth_samples(f, depths);
   TsdfSettings ts = mesh_tsdf_settings(depths, config.mesh_voxel_m, config.mesh_truncation_m, config.mesh_min_voxel_m);
-  ts.threads = int(thread_count(config.threads));
+  ts.threads = int(resolve_threads(config.threads));
   TsdfVolume volume(ts);
   OdometryRun::MeshStats st;
   st.voxel_m = ts.voxel_m;
@@ -195,7 +192,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     KeyframeEvent event;  // without pixels
     std::shared_ptr<const FrameData> features;
   };
-  const unsigned threads = thread_count(config.threads);
+  const unsigned threads = resolve_threads(config.threads);
   std::optional<OrderedWorker<BackendJob>> backend_worker;
   if (graph)
     backend_worker.emplace(

@@ -62,6 +62,7 @@
 #include <ifs/core/error.hpp>
 #include <ifs/core/frame.hpp>
 #include <ifs/core/pose.hpp>
+#include <ifs/core/threads.hpp>
 #include <ifs/registration/uncertainty.hpp>
 
 namespace ifs {
@@ -250,7 +251,7 @@ class TsdfVolume {
         }
     };
     const std::size_t threads =
-        std::max<std::size_t>(1, std::min<std::size_t>(s_.threads > 0 ? std::size_t(s_.threads) : std::thread::hardware_concurrency(), 16));
+        std::min<std::size_t>(resolve_threads(s_.threads), 16);
     if (threads == 1 || targets.size() < 64) {
       for (std::size_t b = 0; b < targets.size(); ++b) update(b);
       return;
