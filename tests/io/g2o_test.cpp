@@ -24,13 +24,12 @@ namespace {
 namespace fs = std::filesystem;
 
 /// A file in the running test's own scratch folder (test::scratch, emptied when the test first
-/// asks): ctest runs the tests of this binary as parallel processes, so a folder shared by the
-/// binary would be emptied by one test while another writes into it.
+/// asks for a file).
 fs::path scratch(const std::string& name) {
   static std::string test_name;
   static fs::path dir;
   const std::string current = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  if (current != test_name) test_name = current, dir = test::scratch("g2o-" + current);
+  if (current != test_name) test_name = current, dir = test::scratch("g2o");
   return dir / name;
 }
 

@@ -4,8 +4,6 @@
 // (unregistered), on registered real data in their own layouts, and on a registered
 // 7-Scenes-layout folder made here by warping 7-Scenes colour into the depth frame (the exact
 // known answer); the option wins over the measurement.
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -28,22 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A scratch folder of this process (ctest runs test binaries in parallel).
-fs::path process_scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("ifs-colreg-" + std::to_string(::getpid())) / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    std::error_code ec;
-    fs::remove_all(fs::temp_directory_path() / ("ifs-colreg-" + std::to_string(::getpid())), ec);
-  }
-};
-ScratchCleanup cleanup_at_exit;
-
 std::string seven(int i, const char* what, const char* ext) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "frame-%06d.%s.%s", i, what, ext);
@@ -55,7 +37,7 @@ std::string seven(int i, const char* what, const char* ext) {
 /// registered to depth by construction.
 fs::path registered_7scenes_folder(const std::vector<int>& frames) {
   const fs::path src = test::data("7scenes-seq");
-  const fs::path dst = process_scratch("7scenes-registered");
+  const fs::path dst = test::scratch("7scenes-registered");
   const PinholeIntrinsics c = kinect_v1_color_intrinsics(640, 480);
   cv::Mat mapx(480, 640, CV_32FC1), mapy(480, 640, CV_32FC1);
   for (int v = 0; v < 480; ++v)

@@ -23,11 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The test's own scratch folder (test::scratch, emptied when the test first asks for it): ctest
-// runs each test in its own process, so a folder per test name never races another.
+// The test's own scratch folder (test::scratch, emptied when the test first asks for it).
 fs::path process_dir() {
-  static const fs::path p = test::scratch(std::string("oni_sidecar-") +
-                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  static const fs::path p = test::scratch("oni_sidecar");
   return p;
 }
 
