@@ -53,12 +53,7 @@ class RepeatedSource : public FrameSource {
       if (!src_) src_ = open_input(input_, config_);
       if (std::optional<Frame> f = src_->next()) {
         if (pass_ == 0) per_pass_ = std::max(per_pass_, f->index + 1), duration_ = std::max(duration_, f->timestamp_s);
-        if (!model_pixel_bytes_) {
-          const Frame m = model_frame(*f, PipelineConfig{}.mesh_pixel_step);
-          model_pixel_bytes_ = std::size_t(m.color.width) * std::size_t(m.color.height) * std::size_t(m.color.channels) +
-                               std::size_t(m.depth.width()) * std::size_t(m.depth.height()) *
-                                   (m.depth.is_raw() ? sizeof(std::uint16_t) : sizeof(float));
-        }
+        if (!model_pixel_bytes_) model_pixel_bytes_ = model_frame(*f, PipelineConfig{}.mesh_pixel_step).pixel_bytes();
         f->index += pass_ * per_pass_;
         f->timestamp_s += double(pass_) * (duration_ + 1.0);
         return f;

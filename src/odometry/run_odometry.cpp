@@ -41,12 +41,7 @@ KeyframeGraph<FrameData>::Optimize make_optimizer() {
 // tracks in the keyframe's image), its frame's pixels.
 std::size_t keyframe_bytes(const FrameData& f) {
   std::size_t b = feature_bytes(f);
-  if (f.frame) {
-    const Frame& im = *f.frame;
-    b += std::size_t(im.color.width) * std::size_t(im.color.height) * std::size_t(im.color.channels) +
-         std::size_t(im.depth.width()) * std::size_t(im.depth.height()) *
-             (im.depth.is_raw() ? sizeof(std::uint16_t) : im.depth.empty() ? 0 : sizeof(float));
-  }
+  if (f.frame) b += f.frame->pixel_bytes();
   // The prepared cloud (made on first use by dense estimators): points, normals or
   // covariances, and its KD-tree (an index per point, about 16 bytes).
   if (const PreparedCloud* c = f.cloud ? f.cloud.get() : (f.lazy_cloud ? f.lazy_cloud->cloud.get() : nullptr)) {

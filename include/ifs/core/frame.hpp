@@ -54,6 +54,13 @@ struct Frame {
 
   bool owning() const noexcept { return storage != nullptr; }
 
+  /// Bytes of the pixels its views show: colour and depth (raw or metres).
+  std::size_t pixel_bytes() const noexcept {
+    return std::size_t(color.width) * std::size_t(color.height) * std::size_t(color.channels) * sizeof(std::uint8_t) +
+           std::size_t(depth.raw.width) * std::size_t(depth.raw.height) * sizeof(std::uint16_t) +
+           std::size_t(depth.metres.width) * std::size_t(depth.metres.height) * sizeof(float);
+  }
+
   bool color_registered() const noexcept { return !color_intrinsics.valid(); }
 
   /// The depth-image pixel seen along the ray of color pixel (u, v).
