@@ -11,6 +11,7 @@
 #include <ifs/core/features.hpp>
 #include <ifs/core/frame.hpp>
 #include <ifs/core/image.hpp>
+#include <ifs/core/ordered_pool.hpp>
 #include <ifs/core/pose.hpp>
 #include <ifs/core/threads.hpp>
 #include <ifs/core/trajectory.hpp>
