@@ -228,14 +228,10 @@ Frame filter_depth(const Frame& frame, const DepthFilterSettings& s) {
 }
 
 DepthFilterSource::DepthFilterSource(std::unique_ptr<FrameSource> inner, DepthFilterSettings s)
-    : SourceDecorator(std::move(inner)), s_(s) {
+    : FrameTransform(std::move(inner)), s_(s) {
   check_depth_filter_settings(s_);
 }
 
-std::optional<Frame> DepthFilterSource::next() {
-  std::optional<Frame> f = inner().next();
-  if (!f) return f;
-  return filter_depth(*f, s_);
-}
+Frame DepthFilterSource::apply(Frame f) const { return filter_depth(f, s_); }
 
 }  // namespace ifs

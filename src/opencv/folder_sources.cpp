@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -404,32 +405,13 @@ class ImageFolderSource final : public FrameSource, public ColorRegistrationInfo
 
   std::optional<Frame> next() override {
     if (pos_ >= files_.size()) return std::nullopt;
-    const FrameFiles& f = files_[pos_++];  // a frame that throws is skipped by the next call
-    cv::Mat color = read_color_mat(f.color);
-    cv::Mat depth = read_depth_mat(f.depth);
-    if (first_w_ == 0) {
-      first_w_ = color.cols;
-      first_h_ = color.rows;
-      first_name_ = fs::path(f.color).filename().string();
-    } else if (color.cols != first_w_ || color.rows != first_h_) {
-      throw InputError(f.color, "image is " + size_text(color.cols, color.rows) + " but the first frame's (" +
-                                    first_name_ + ") is " + size_text(first_w_, first_h_));
-    }
-    if (depth.cols != color.cols || depth.rows != color.rows)
-      throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) +
-                                    " but its color image (" + fs::path(f.color).filename().string() +
-                                    ") is " + size_text(color.cols, color.rows));
-    if ((k_.width > 0 || k_.height > 0) && (k_.width != depth.cols || k_.height != depth.rows))
-      throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) +
-                                    " but the intrinsics are for " + size_text(k_.width, k_.height));
-    invalidate_saturated(depth);
-    Frame frame = wrap(color, depth, mpu_, k_, f.index, f.timestamp_s, ColorOrder::kBGR);
-    frame.color_intrinsics = color_k_;
-    if (frame.color_intrinsics.fx != 0.0 && frame.color_intrinsics.width == 0) {
-      frame.color_intrinsics.width = color.cols;
-      frame.color_intrinsics.height = color.rows;
-    }
-    return frame;
+    return decode(files_[pos_++]);  // a frame that throws is skipped by the next call
+  }
+
+  /// The frame's files are read and decoded when the DeferredFrame is called, on any thread.
+  std::optional<DeferredFrame> next_deferred() override {
+    if (pos_ >= files_.size()) return std::nullopt;
+    return DeferredFrame([this, i = pos_++] { return decode(files_[i]); });
   }
 
   void set_color_registration(ColorRegistration r) {
@@ -456,8 +438,42 @@ class ImageFolderSource final : public FrameSource, public ColorRegistrationInfo
   double fps_;
   std::optional<Trajectory> gt_;
   std::size_t pos_ = 0;
-  int first_w_ = 0, first_h_ = 0;
-  std::string first_name_;
+  // The first frame decoded (in stream order when frames are decoded one at a time): every
+  // other frame must have its size.
+  mutable std::mutex first_mutex_;
+  mutable int first_w_ = 0, first_h_ = 0;
+  mutable std::string first_name_;
+
+  Frame decode(const FrameFiles& f) const {
+    cv::Mat color = read_color_mat(f.color);
+    cv::Mat depth = read_depth_mat(f.depth);
+    {
+      std::lock_guard<std::mutex> lock(first_mutex_);
+      if (first_w_ == 0) {
+        first_w_ = color.cols;
+        first_h_ = color.rows;
+        first_name_ = fs::path(f.color).filename().string();
+      } else if (color.cols != first_w_ || color.rows != first_h_) {
+        throw InputError(f.color, "image is " + size_text(color.cols, color.rows) + " but the first frame's (" +
+                                      first_name_ + ") is " + size_text(first_w_, first_h_));
+      }
+    }
+    if (depth.cols != color.cols || depth.rows != color.rows)
+      throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) +
+                                    " but its color image (" + fs::path(f.color).filename().string() +
+                                    ") is " + size_text(color.cols, color.rows));
+    if ((k_.width > 0 || k_.height > 0) && (k_.width != depth.cols || k_.height != depth.rows))
+      throw InputError(f.depth, "depth image is " + size_text(depth.cols, depth.rows) +
+                                    " but the intrinsics are for " + size_text(k_.width, k_.height));
+    invalidate_saturated(depth);
+    Frame frame = wrap(color, depth, mpu_, k_, f.index, f.timestamp_s, ColorOrder::kBGR);
+    frame.color_intrinsics = color_k_;
+    if (frame.color_intrinsics.fx != 0.0 && frame.color_intrinsics.width == 0) {
+      frame.color_intrinsics.width = color.cols;
+      frame.color_intrinsics.height = color.rows;
+    }
+    return frame;
+  }
 };
 
 /// Parses "frame-DIGITS.WHAT.EXT"; false for other names.

@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include <OpenNI.h>
 
@@ -48,6 +49,10 @@ struct DepthImage {
 
 struct ColorImage {
   Image<std::uint8_t> pixels;  // RGB
+  // A JPEG frame is kept compressed until its frame is decoded (a skipped one never is); then
+  // `pixels` is empty and `what` names the frame for the error of an undecodable one.
+  std::shared_ptr<const std::vector<unsigned char>> jpeg;
+  std::string what;
   std::uint64_t timestamp_us = 0;
 };
 
@@ -169,6 +174,7 @@ class OniSource final : public FrameSource, public ColorRegistrationInfo {
   OniSource& operator=(const OniSource&) = delete;
 
   std::optional<Frame> next() override;
+  std::optional<DeferredFrame> next_deferred() override;
   std::optional<std::size_t> size() const override { return depth_count_; }
   std::string kind() const override { return "oni"; }
   double fps() const override { return fps_; }
@@ -411,12 +417,10 @@ void OniSource::take_color(const openni::VideoFrameRef& f) {
     cv::Mat rgb(h, w, CV_8UC3, c.pixels.data());
     cv::cvtColor(yuv, rgb, format == openni::PIXEL_FORMAT_YUV422 ? cv::COLOR_YUV2RGB_UYVY : cv::COLOR_YUV2RGB_YUYV);
   } else if (format == openni::PIXEL_FORMAT_JPEG) {
-    const cv::Mat bytes(1, f.getDataSize(), CV_8UC1, const_cast<unsigned char*>(src));
-    const cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
-    if (bgr.empty()) fail(what + " is not a decodable JPEG");
-    c.pixels = Image<std::uint8_t>(bgr.cols, bgr.rows, 3);
-    cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, c.pixels.data());
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    if (f.getDataSize() <= 0) fail(what + " is not a decodable JPEG");
+    c.jpeg = std::make_shared<const std::vector<unsigned char>>(src, src + f.getDataSize());
+    c.what = what;
+    c.pixels = {};
   }
 #endif
   else {
@@ -427,12 +431,38 @@ void OniSource::take_color(const openni::VideoFrameRef& f) {
 }
 
 std::optional<Frame> OniSource::next() {
+  std::optional<DeferredFrame> d = next_deferred();
+  if (!d) return std::nullopt;
+  return (*d)();
+}
+
+// The RGB pixels of a JPEG colour frame (InputError naming the recording when it is not one).
+Image<std::uint8_t> decode_jpeg(const std::vector<unsigned char>& bytes, const std::string& path, const std::string& what) {
+#ifdef IFS_OPENNI2_WITH_OPENCV
+  const cv::Mat in(1, int(bytes.size()), CV_8UC1, const_cast<unsigned char*>(bytes.data()));
+  const cv::Mat bgr = cv::imdecode(in, cv::IMREAD_COLOR);
+  if (bgr.empty()) throw InputError(path, what + " is not a decodable JPEG");
+  Image<std::uint8_t> out(bgr.cols, bgr.rows, 3);
+  cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, out.data());
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return out;
+#else
+  (void)bytes;
+  throw InputError(path, what + " is JPEG, which this ifs cannot decode (built without OpenCV)");
+#endif
+}
+
+// The streams are read here, in order; a JPEG colour image is decoded when the DeferredFrame is
+// called (on any thread), so that frames a range skips are never decoded.
+std::optional<DeferredFrame> OniSource::next_deferred() {
   if (delivered_ >= depth_count_) return std::nullopt;
   while (depth_queue_.empty()) fetch();
   DepthImage d = std::move(depth_queue_.front());
   depth_queue_.pop_front();
 
   FramePixels px;
+  std::shared_ptr<const std::vector<unsigned char>> jpeg;
+  std::string what;
   if (has_color_) {
     // Pair with the color frame nearest in time: read on until one at or after the depth
     // frame has come (or the color stream has ended), then keep that nearest one and any
@@ -448,15 +478,22 @@ std::optional<Frame> OniSource::next() {
       for (std::size_t i = 1; i < color_queue_.size(); ++i)
         if (gap(color_queue_[i]) < gap(color_queue_[best])) best = i;
       color_queue_.erase(color_queue_.begin(), color_queue_.begin() + std::ptrdiff_t(best));
-      px.color = color_queue_.front().pixels;  // a copy: a later depth frame may pair with it too
+      jpeg = color_queue_.front().jpeg;
+      what = color_queue_.front().what;
+      if (!jpeg) px.color = color_queue_.front().pixels;  // a copy: a later depth frame may pair with it too
     }
   }
   px.depth_raw = std::move(d.pixels);
   const std::size_t index = delivered_++;
-  Frame frame = make_owning_frame(std::move(px), ColorOrder::kRGB, d.metres_per_unit, intrinsics_, index,
-                                  double(d.timestamp_us) * 1e-6);
-  if (!reg_.registered && !frame.color.empty()) frame.color_intrinsics = reg_.color_intrinsics;
-  return frame;
+  auto pixels = std::make_shared<FramePixels>(std::move(px));
+  return DeferredFrame([pixels, jpeg, what, path = path_, mpu = d.metres_per_unit, k = intrinsics_, index,
+                        t = double(d.timestamp_us) * 1e-6, reg = reg_.registered, ck = reg_.color_intrinsics] {
+    FramePixels p = *pixels;  // (a copy: the DeferredFrame may be called again)
+    if (jpeg) p.color = decode_jpeg(*jpeg, path, what);
+    Frame frame = make_owning_frame(std::move(p), ColorOrder::kRGB, mpu, k, index, t);
+    if (!reg && !frame.color.empty()) frame.color_intrinsics = ck;
+    return frame;
+  });
 }
 
 }  // namespace

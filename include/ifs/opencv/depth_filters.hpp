@@ -52,13 +52,15 @@ void check_depth_filter_settings(const DepthFilterSettings& s);
 Frame filter_depth(const Frame& frame, const DepthFilterSettings& s);
 
 /// Applies filter_depth to every frame of the inner source.
-class DepthFilterSource : public SourceDecorator {
+class DepthFilterSource : public FrameTransform {
  public:
   /// Throws InvalidArgument for bad settings.
   DepthFilterSource(std::unique_ptr<FrameSource> inner, DepthFilterSettings s);
 
-  std::optional<Frame> next() override;
   const DepthFilterSettings& settings() const noexcept { return s_; }
+
+ protected:
+  Frame apply(Frame f) const override;
 
  private:
   DepthFilterSettings s_;

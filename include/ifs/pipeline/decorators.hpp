@@ -30,12 +30,19 @@ class RangeSource : public SourceDecorator {
     if (o_.last < o_.first) throw InvalidArgument("--last must not be smaller than --first");
   }
 
+  /// The inner source's frames outside the range are skipped without being decoded (where it
+  /// defers its decoding: next_deferred).
   std::optional<Frame> next() override {
+    std::optional<DeferredFrame> d = next_deferred();
+    if (!d) return std::nullopt;
+    return (*d)();
+  }
+  std::optional<DeferredFrame> next_deferred() override {
     while (pos_ <= o_.last) {
-      std::optional<Frame> f = inner().next();
-      if (!f) return std::nullopt;
+      std::optional<DeferredFrame> d = inner().next_deferred();
+      if (!d) return std::nullopt;
       const std::size_t p = pos_++;
-      if (p >= o_.first && (p - o_.first) % o_.stride == 0) return f;
+      if (p >= o_.first && (p - o_.first) % o_.stride == 0) return d;
     }
     return std::nullopt;
   }
@@ -54,17 +61,18 @@ class RangeSource : public SourceDecorator {
 };
 
 /// Invalidates depth outside [min_depth_m, max_depth_m] (sets it to 0). Copies the depth.
-class DepthRangeSource : public SourceDecorator {
+class DepthRangeSource : public FrameTransform {
  public:
   DepthRangeSource(std::unique_ptr<FrameSource> inner, double min_depth_m, double max_depth_m)
-      : SourceDecorator(std::move(inner)), min_m_(min_depth_m), max_m_(max_depth_m) {
+      : FrameTransform(std::move(inner)), min_m_(min_depth_m), max_m_(max_depth_m) {
     if (!(min_m_ >= 0.0) || !(max_m_ > min_m_))
       throw InvalidArgument("depth range needs 0 <= --min-depth < --max-depth");
   }
 
-  std::optional<Frame> next() override {
-    std::optional<Frame> f = inner().next();
-    if (!f || f->depth.empty()) return f;
+ protected:
+  Frame apply(Frame frame) const override {
+    const Frame* f = &frame;
+    if (f->depth.empty()) return frame;
     const int w = f->depth.width(), h = f->depth.height();
     FramePixels px;
     px.color = Image<std::uint8_t>::copy_of(f->color);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,10 +22,24 @@ namespace ifs {
 /// accepts any type that satisfies the contract, polymorphic or not. next() throws InputError
 /// for a frame that cannot be read (a missing or corrupt image); frames come in order of
 /// non-decreasing timestamp.
+/// A frame taken from its source but not decoded yet: calling it decodes the frame (once, on
+/// any thread; it throws InputError where next() would have). See FrameSource::next_deferred.
+using DeferredFrame = std::function<Frame()>;
+
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
   virtual std::optional<Frame> next() = 0;
+  /// The next frame as a DeferredFrame: sources whose frames decode apart from the source's own
+  /// state (the image folders) return the decoding itself, so that a caller can decode frames
+  /// concurrently, and a frame whose DeferredFrame is never called is never read (RangeSource
+  /// skips frames this way). The default reads the frame now, with next(). A source's
+  /// DeferredFrames may refer to it: call them before the source is destroyed.
+  virtual std::optional<DeferredFrame> next_deferred() {
+    std::optional<Frame> f = next();
+    if (!f) return std::nullopt;
+    return DeferredFrame([frame = std::make_shared<const Frame>(std::move(*f))] { return *frame; });
+  }
   virtual std::optional<std::size_t> size() const { return std::nullopt; }
   virtual const Trajectory* ground_truth() const { return nullptr; }
   virtual std::string kind() const = 0;
@@ -48,6 +63,27 @@ class SourceDecorator : public FrameSource {
 
  private:
   std::unique_ptr<FrameSource> inner_;
+};
+
+/// A decorator that changes each frame on its own, from the frame alone (apply() keeps no
+/// state between frames and is safe to call concurrently): its frames are deferred as the
+/// inner source's are, so that they can be decoded and changed concurrently.
+class FrameTransform : public SourceDecorator {
+ public:
+  using SourceDecorator::SourceDecorator;
+  std::optional<Frame> next() override {
+    std::optional<Frame> f = inner().next();
+    if (!f) return f;
+    return apply(std::move(*f));
+  }
+  std::optional<DeferredFrame> next_deferred() override {
+    std::optional<DeferredFrame> d = inner().next_deferred();
+    if (!d) return std::nullopt;
+    return DeferredFrame([this, inner = std::move(*d)] { return apply(inner()); });
+  }
+
+ protected:
+  virtual Frame apply(Frame f) const = 0;
 };
 
 }  // namespace ifs

@@ -149,20 +149,22 @@ inline Image<std::uint8_t> roll_blur(ImageView<const std::uint8_t> in, double an
 
 /// Source decorator: applies gait blur to the color image of every frame (depth untouched),
 /// with the blur length given by the frame's timestamp. Deterministic.
-class GaitBlurSource : public SourceDecorator {
+class GaitBlurSource : public FrameTransform {
  public:
-  GaitBlurSource(std::unique_ptr<FrameSource> inner, GaitBlurSettings s) : SourceDecorator(std::move(inner)), s_(s) {
+  GaitBlurSource(std::unique_ptr<FrameSource> inner, GaitBlurSettings s) : FrameTransform(std::move(inner)), s_(s) {
     if (!(s_.frequency_hz > 0.0) || !(s_.max_blur_px >= 0.0))
       throw InvalidArgument("gait blur needs a positive frequency and a non-negative blur length");
   }
 
   const GaitBlurSettings& settings() const noexcept { return s_; }
 
-  std::optional<Frame> next() override {
-    std::optional<Frame> f = inner().next();
-    if (!f || f->color.empty()) return f;
+ protected:
+  // The blur depends on the frame's timestamp alone.
+  Frame apply(Frame frame) const override {
+    Frame* f = &frame;
+    if (f->color.empty()) return frame;
     const double len = s_.blur_px(f->timestamp_s);
-    if (len < s_.sharp_below_px) return f;
+    if (len < s_.sharp_below_px) return frame;
     struct Keep {
       std::shared_ptr<const void> original;
       Image<std::uint8_t> color;
@@ -177,7 +179,7 @@ class GaitBlurSource : public SourceDecorator {
     }
     f->color = keep->color.view();
     f->storage = std::move(keep);
-    return f;
+    return frame;
   }
 
  private:
