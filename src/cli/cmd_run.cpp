@@ -286,8 +286,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--full-matrix", a->config.full_matrix,
                 "Also register every frame to each of the N before it: matrix.csv (slow; for histogram pictures)");
   cmd->add_option("--threads", a->config.threads,
-                  "Threads (0: all cores; 1: one). With more, the back-end runs beside the front-end; the output is the "
-                  "same for any number")
+                  "Threads (0: all cores; 1: one). With more, frames are decoded and their features extracted ahead of "
+                  "the selector, and the back-end runs beside the front-end; the output is the same for any number")
       ->capture_default_str()
       ->check(CLI::Range(0u, 256u));
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include <ifs/core/ordered_pool.hpp>
 #include <ifs/core/threads.hpp>
 #include <ifs/mapping/mesh_settings.hpp>
 #include <ifs/odometry/odometry.hpp>
@@ -252,26 +253,78 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
   const auto start = Clock::now();
   double features_s = 0.0;
   const std::optional<std::size_t> total = src.size();
-  while (true) {
-    const auto t0 = Clock::now();
-    std::optional<Frame> f = src.next();
-    rec.decode_s += seconds_since(t0);
-    if (!f) break;
-    if (config.full_matrix || graph) {
+  // Frames are decoded (where the source defers its decoding) and their features extracted
+  // ahead of the selector, on `threads` workers, and taken back in stream order: every frame's
+  // features are what the store would make of it alone, so the output is the same whatever the
+  // thread count. With one thread all of it runs here, in turn.
+  struct Prepared {
+    Frame frame;
+    std::shared_ptr<const FrameData> features;  // null: the store extracts in push()
+    double decode_s = 0.0, features_s = 0.0;
+  };
+  const bool apart = p.store.extracts_apart();
+  OrderedPool<Prepared> ahead(threads > 1 ? threads : 0);
+  // A window's registrations to its origin, concurrently (Pipeline::parallel).
+  OrderedPool<bool> registrations(threads > 1 ? threads : 0);
+  if (threads > 1)
+    p.parallel = [&registrations](std::size_t n, const std::function<void(std::size_t)>& body) {
+      for (std::size_t i = 0; i < n; ++i)
+        registrations.submit([&body, i] {
+          body(i);
+          return true;
+        });
+      std::exception_ptr first;
+      for (std::size_t i = 0; i < n; ++i) try {
+          registrations.pop();
+        } catch (...) {
+          if (!first) first = std::current_exception();
+        }
+      if (first) std::rethrow_exception(first);
+    };
+  const std::size_t max_ahead = threads > 1 ? 2 * std::size_t(threads) + 2 : 1;
+  bool more = true;
+  auto fill = [&] {
+    while (more && ahead.in_flight() < max_ahead) {
+      const auto t0 = Clock::now();
+      std::optional<DeferredFrame> d = src.next_deferred();
+      rec.decode_s += seconds_since(t0);  // (a source that does not defer decodes here)
+      if (!d) {
+        more = false;
+        break;
+      }
+      ahead.submit([&p, apart, d = std::move(*d)] {
+        Prepared r;
+        const auto t1 = Clock::now();
+        r.frame = d();
+        const auto t2 = Clock::now();
+        if (apart) r.features = p.store.extract(r.frame);
+        r.decode_s = std::chrono::duration<double>(t2 - t1).count();
+        r.features_s = seconds_since(t2);
+        return r;
+      });
+    }
+  };
+  for (fill(); ahead.in_flight() > 0; fill()) {
+    Prepared r = ahead.pop();
+    rec.decode_s += r.decode_s;
+    features_s += r.features_s;  // found by push(): counted as push() would
+    Frame& f = r.frame;
+    if (r.features || config.full_matrix || graph) {
       const auto tf = Clock::now();
-      auto feats = p.store.add(*f);
-      features_s += seconds_since(tf);  // extracted here, found by push(): counted as push() would
+      auto feats = r.features ? p.store.add(f, std::move(r.features)) : p.store.add(f);
+      features_s += seconds_since(tf);
       if (config.full_matrix) full_matrix_row(feats);
       if (graph) {
         recent.push_back(std::move(feats));
         if (recent.size() > keep) recent.pop_front();
       }
     }
-    take(p.push(std::move(*f)));
+    take(p.push(std::move(f)));
     ++rec.frames_read;
     if (callbacks.progress) callbacks.progress(rec.frames_read, total);
   }
   take(p.finish());
+  p.parallel = {};  // (the pool goes before the pipeline)
   if (graph) {
     const auto t0 = Clock::now();
     backend_worker->finish();

@@ -184,16 +184,35 @@ bool feature_type_available(FeatureType type) noexcept {
 #endif
 }
 
+// OpenCV's detectors are not documented as safe for concurrent use: each extraction borrows one
+// of its own, made alike from the settings (a detector keeps nothing from one image to the
+// next, so which one a frame gets does not change its features).
 struct FeatureExtractor::Impl {
   FeatureSettings settings;
-  cv::Ptr<cv::Feature2D> detector;
-  std::mutex mutex;  // OpenCV's detectors are not documented as safe for concurrent use
+  std::mutex mutex;
+  std::vector<cv::Ptr<cv::Feature2D>> idle;  // guarded by mutex
+
+  cv::Ptr<cv::Feature2D> borrow() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!idle.empty()) {
+        cv::Ptr<cv::Feature2D> d = std::move(idle.back());
+        idle.pop_back();
+        return d;
+      }
+    }
+    return make_detector(settings);
+  }
+  void give_back(cv::Ptr<cv::Feature2D> d) {
+    std::lock_guard<std::mutex> lock(mutex);
+    idle.push_back(std::move(d));
+  }
 };
 
 FeatureExtractor::FeatureExtractor(FeatureSettings settings) : impl_(std::make_unique<Impl>()) {
   check_settings(settings);
   impl_->settings = settings;
-  impl_->detector = make_detector(settings);
+  impl_->idle.push_back(make_detector(settings));  // settings the detector rejects throw here
 }
 
 FeatureExtractor::~FeatureExtractor() = default;
@@ -227,8 +246,9 @@ FrameFeatures FeatureExtractor::extract(const Frame& frame) const {
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc;
   {
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    impl_->detector->detectAndCompute(gray, cv::noArray(), kps, desc);
+    cv::Ptr<cv::Feature2D> detector = impl_->borrow();
+    detector->detectAndCompute(gray, cv::noArray(), kps, desc);  // (an exception drops the detector)
+    impl_->give_back(std::move(detector));
   }
   if (kps.empty() || desc.empty()) return out;
 

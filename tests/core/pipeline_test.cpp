@@ -4,6 +4,7 @@
 // along a corridor of landmark points, with "blurred" frames that keep few features.
 #include <cmath>
 #include <array>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ifs/core/ordered_pool.hpp>
 #include <ifs/eval/alignment.hpp>
 #include <ifs/registration/brute_force_matcher.hpp>
 #include <ifs/registration/ransac.hpp>
@@ -95,8 +97,10 @@ using SynthPipeline = Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>,
 
 template <class Selector>
 StepOutput run_synthetic(const SyntheticWorld& w, Selector sel, std::size_t window = 30, std::size_t* max_kept = nullptr,
-                         std::size_t* max_delay = nullptr, bool backtrack = true) {
+                         std::size_t* max_delay = nullptr, bool backtrack = true,
+                         std::function<void(std::size_t, const std::function<void(std::size_t)>&)> parallel = {}) {
   SynthPipeline<Selector> p;
+  p.parallel = std::move(parallel);
   p.store.extractor.world = &w;
   p.selector = sel;
   p.settings.window_size = window;
@@ -384,6 +388,43 @@ TEST(Pipeline, IsDeterministic) {
     EXPECT_EQ(a.keyframes[i].frame.index, b.keyframes[i].frame.index);
     EXPECT_TRUE(a.keyframes[i].T_world_camera.isApprox(b.keyframes[i].T_world_camera, 0.0));
   }
+}
+
+// Pipeline::parallel: the window's registrations made up front on three threads give what the
+// pipeline makes alone, window by window; and they were made that way (IFS asks for every
+// position, the brute-force matcher matches concurrently).
+TEST(Pipeline, RegistrationsMadeConcurrentlyGiveTheSameOutput) {
+  const SyntheticWorld w(150, 8);
+  OrderedPool<bool> pool(3);
+  std::size_t calls = 0, bodies = 0;
+  auto parallel = [&](std::size_t n, const std::function<void(std::size_t)>& body) {
+    ++calls;
+    for (std::size_t i = 0; i < n; ++i)
+      pool.submit([&body, i] {
+        body(i);
+        return true;
+      });
+    for (std::size_t i = 0; i < n; ++i) pool.pop();
+    bodies += n;
+  };
+  const StepOutput a = run_synthetic(w, IfsSelector{});
+  const StepOutput b = run_synthetic(w, IfsSelector{}, 30, nullptr, nullptr, true, parallel);
+  EXPECT_GT(calls, 3u);
+  EXPECT_GT(bodies, 100u);
+  ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
+  for (std::size_t i = 0; i < a.keyframes.size(); ++i) {
+    EXPECT_EQ(a.keyframes[i].frame.index, b.keyframes[i].frame.index);
+    EXPECT_TRUE(a.keyframes[i].T_world_camera.isApprox(b.keyframes[i].T_world_camera, 0.0));
+  }
+  ASSERT_EQ(a.windows.size(), b.windows.size());
+  for (std::size_t i = 0; i < a.windows.size(); ++i) {
+    EXPECT_EQ(a.windows[i].frame_indices, b.windows[i].frame_indices);
+    EXPECT_EQ(a.windows[i].inliers, b.windows[i].inliers);
+  }
+  // A selector that does not ask for every position is left to register lazily.
+  calls = 0;
+  run_synthetic(w, ConsecutiveSelector{}, 30, nullptr, nullptr, true, parallel);
+  EXPECT_EQ(calls, 0u);
 }
 
 // The store's bytes are feature_bytes of what it keeps: 12 keypoints (8 bytes), 12 points (24),

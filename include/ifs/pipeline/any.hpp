@@ -38,20 +38,47 @@ class AnyFeatureStore {
   std::shared_ptr<const FrameData> add(const Frame& f) { return checked().add(f); }
   void release(std::size_t frame_index) { checked().release(frame_index); }
   std::size_t size() const { return self_ ? self_->size() : 0; }
+  /// Whether the wrapped store extracts apart from keeping (extract(), add(frame, features)):
+  /// then frames' features can be made on other threads.
+  bool extracts_apart() const { return self_ && self_->extracts_apart(); }
+  /// The wrapped store's extract(f); InvalidArgument where it has none (extracts_apart()).
+  std::shared_ptr<const FrameData> extract(const Frame& f) const {
+    if (!self_) throw InvalidArgument("AnyFeatureStore: empty (no store assigned)");
+    return self_->extract(f);
+  }
+  /// The wrapped store's add(f, features); InvalidArgument where it has none.
+  std::shared_ptr<const FrameData> add(const Frame& f, std::shared_ptr<const FrameData> features) {
+    return checked().add(f, std::move(features));
+  }
 
  private:
+  template <class S>
+  using extract_t = decltype(std::declval<const S&>().extract(std::declval<const Frame&>()));
   struct Concept {
     virtual ~Concept() = default;
     virtual std::shared_ptr<const FrameData> add(const Frame& f) = 0;
     virtual void release(std::size_t i) = 0;
     virtual std::size_t size() const = 0;
+    virtual bool extracts_apart() const = 0;
+    virtual std::shared_ptr<const FrameData> extract(const Frame& f) const = 0;
+    virtual std::shared_ptr<const FrameData> add(const Frame& f, std::shared_ptr<const FrameData> features) = 0;
   };
   template <class Store>
   struct Model final : Concept {
+    static constexpr bool kApart = traits::detected_exact_v<std::shared_ptr<const FrameData>, extract_t, Store>;
     explicit Model(Store s) : store(std::move(s)) {}
     std::shared_ptr<const FrameData> add(const Frame& f) override { return store.add(f); }
     void release(std::size_t i) override { store.release(i); }
     std::size_t size() const override { return store.size(); }
+    bool extracts_apart() const override { return kApart; }
+    std::shared_ptr<const FrameData> extract(const Frame& f) const override {
+      if constexpr (kApart) return store.extract(f);
+      else throw InvalidArgument("AnyFeatureStore: the store has no extract()");
+    }
+    std::shared_ptr<const FrameData> add(const Frame& f, std::shared_ptr<const FrameData> features) override {
+      if constexpr (kApart) return store.add(f, std::move(features));
+      else throw InvalidArgument("AnyFeatureStore: the store has no add(frame, features)");
+    }
     Store store;
   };
   Concept& checked() {
@@ -68,7 +95,7 @@ class AnyWindowMatcher {
  public:
   AnyWindowMatcher() = default;
   template <class M, class = std::enable_if_t<!std::is_same_v<std::decay_t<M>, AnyWindowMatcher>>>
-  explicit AnyWindowMatcher(M matcher) {
+  explicit AnyWindowMatcher(M matcher) : matches_concurrently(traits::matcher_matches_concurrently(matcher)) {
     static_assert(traits::check_window_matcher<M, FrameData>());
     auto m = std::make_shared<M>(std::move(matcher));
     match_ = [m](const FrameData& o, const FrameData& c) -> Correspondences {
@@ -86,6 +113,7 @@ class AnyWindowMatcher {
   void observe(const FrameData& f) const {
     if (observe_) observe_(f);
   }
+  bool matches_concurrently = false;  ///< the wrapped matcher's
 
  private:
   std::function<Correspondences(const FrameData&, const FrameData&)> match_;
@@ -98,7 +126,10 @@ class AnyFrameSelector {
  public:
   AnyFrameSelector() = default;
   template <class S, class = std::enable_if_t<!std::is_same_v<std::decay_t<S>, AnyFrameSelector>>>
-  explicit AnyFrameSelector(S selector) : backtracks(traits::selector_backtracks(selector)), name_(traits::name_of(selector)) {
+  explicit AnyFrameSelector(S selector)
+      : backtracks(traits::selector_backtracks(selector)),
+        evaluates_every_position(traits::selector_evaluates_every_position(selector)),
+        name_(traits::name_of(selector)) {
     static_assert(traits::check_frame_selector<S>());
     auto s = std::make_shared<const S>(std::move(selector));
     select_ = [s](Window& w) { return s->select(w); };
@@ -115,6 +146,7 @@ class AnyFrameSelector {
   std::string name() const { return name_; }
 
   bool backtracks = true;
+  bool evaluates_every_position = false;
 
  private:
   std::function<Selection(Window&)> select_;

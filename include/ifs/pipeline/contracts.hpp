@@ -116,9 +116,20 @@ inline constexpr bool is_feature_store_v = has_store_add_v<S> && has_store_relea
 // Optional:
 //   void observe(const F& f);   sees every frame once, in stream order, as the store adds it
 //                               (frames the selector will skip included): KLT chains
+//   static constexpr bool matches_concurrently;   (default false; a data member in run-time
+//                               wrappers) match() is const and safe to call from several
+//                               threads at once: Pipeline::parallel may then use it
 // match may be non-const; a matcher is used by one pipeline at a time.
 template <class M, class F> using matcher_match_t = decltype(std::declval<M&>().match(std::declval<const F&>(), std::declval<const F&>()));
 template <class M, class F> using matcher_observe_t = decltype(std::declval<M&>().observe(std::declval<const F&>()));
+template <class M> using matches_concurrently_t = decltype(M::matches_concurrently);
+template <class M>
+bool matcher_matches_concurrently(const M& matcher) {
+  if constexpr (!std::is_same_v<detail::Nonesuch, detected_t<matches_concurrently_t, M>>)
+    return bool(matcher.matches_concurrently);
+  else
+    return false;
+}
 template <class M, class F = FrameFeatures>
 inline constexpr bool gives_matches_v = detected_exact_v<std::vector<Match>, matcher_match_t, M, F>;
 template <class M, class F = FrameFeatures>
@@ -160,6 +171,18 @@ bool selector_backtracks(const S& selector) {
     return bool(selector.backtracks);
   else
     return true;
+}
+//   static constexpr bool evaluates_every_position;   (default false; a data member in run-time
+//                                        wrappers) whether select() registers every position of
+//                                        the window (IFS does): the pipeline may then make those
+//                                        registrations up front, concurrently (Pipeline::parallel)
+template <class S> using evaluates_every_position_t = decltype(S::evaluates_every_position);
+template <class S>
+bool selector_evaluates_every_position(const S& selector) {
+  if constexpr (!std::is_same_v<detail::Nonesuch, detected_t<evaluates_every_position_t, S>>)
+    return bool(selector.evaluates_every_position);
+  else
+    return false;
 }
 /// The policy's name(), or "custom".
 template <class T>

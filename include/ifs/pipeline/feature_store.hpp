@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -32,11 +33,24 @@ class WindowFeatureStore {
 
   std::shared_ptr<const Features> add(const Frame& f) {
     if (auto it = kept_.find(f.index); it != kept_.end()) return it->second;
+    return add(f, extract(f));
+  }
+
+  /// The features add(f) would keep, made without touching the store: several threads may
+  /// extract at once where the extractor's extract() allows it (the built-in ones do).
+  std::shared_ptr<const Features> extract(const Frame& f) const {
     auto feats = std::make_shared<Features>(extractor.extract(f));
     feats->frame_index = f.index;
     feats->timestamp_s = f.timestamp_s;
-    kept_.emplace(f.index, feats);
     return feats;
+  }
+
+  /// Keeps `features` (from extract(f)) for frame `f`, unless the store has the frame already;
+  /// returns what it keeps. Throws InvalidArgument for null or another frame's features.
+  std::shared_ptr<const Features> add(const Frame& f, std::shared_ptr<const Features> features) {
+    if (!features || features->frame_index != f.index)
+      throw InvalidArgument("WindowFeatureStore::add: the features are not frame " + std::to_string(f.index) + "'s");
+    return kept_.emplace(f.index, std::move(features)).first->second;
   }
 
   void release(std::size_t frame_index) { kept_.erase(frame_index); }

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstddef>
 #include <deque>
+#include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +64,12 @@ class Pipeline {
   Selector selector;
   Estimator estimator;
   PipelineSettings settings;
+  /// Runs body(0), ..., body(n - 1), possibly at once on other threads; empty (the default):
+  /// in turn, here. With it, a window's registrations to its origin are made up front,
+  /// concurrently, where the selector asks for every one (evaluates_every_position: IFS) and
+  /// the matcher allows it (matches_concurrently); the estimator's estimate() must then be
+  /// safe to call concurrently (the built-in ones are). The output is the same either way.
+  std::function<void(std::size_t, const std::function<void(std::size_t)>&)> parallel;
 
   Pipeline() = default;
   Pipeline(Source src, Store st, Matcher m, Selector sel, Estimator est = {}, PipelineSettings ps = {})
@@ -190,6 +198,7 @@ class Pipeline {
       const auto& f = *buffer_[i].features;
       frames.push_back({buffer_[i].frame.index, buffer_[i].frame.timestamp_s, f.sharpness, f.size()});
     }
+    prefetch(n, ref);
     return Window(
         ref.frame_index, std::move(frames),
         [this, features = ref.features](std::size_t pos) { return register_position(*features, pos); },
@@ -231,10 +240,25 @@ class Pipeline {
       return estimator.estimate(c);
   }
 
-  // Registers candidate to origin; with a prediction, a result below the guided trigger is
-  // retried on guided matches (descriptor matchers only) and the better-supported one kept.
-  RigidResult register_timed(const Features& origin, const Features& candidate, StageTimes* times,
-                             const Pose* prediction) {
+  // The registrations of the first n buffered frames to `ref` that the window will ask for,
+  // made now on `parallel` (see there); register_timed takes them from prefetched_.
+  void prefetch(std::size_t n, const Reference& ref) {
+    prefetched_.clear();
+    if (!parallel || n < 2 || !traits::selector_evaluates_every_position(selector) ||
+        !traits::matcher_matches_concurrently(matcher))
+      return;
+    std::vector<Prefetched> done(n);
+    parallel(n, [&](std::size_t i) { done[i] = unguided(*ref.features, *buffer_[i].features); });
+    for (std::size_t i = 0; i < n; ++i) prefetched_.emplace(std::make_pair(ref.frame_index, buffer_[i].frame.index), std::move(done[i]));
+  }
+
+  struct Prefetched {
+    RigidResult r;
+    double matching_s = 0.0, estimation_s = 0.0;
+  };
+  // Matching, then the estimator on the matches: the registration before any guided retry.
+  Prefetched unguided(const Features& origin, const Features& candidate) {
+    Prefetched p;
     const auto t0 = Clock::now();
     Correspondences c;
     if constexpr (traits::gives_correspondences_v<Matcher, Features>) {
@@ -244,7 +268,28 @@ class Pipeline {
       c = lift_matches(origin, candidate, matches);
     }
     const auto t1 = Clock::now();
-    RigidResult r = estimate(c, origin, candidate);
+    p.r = estimate(c, origin, candidate);
+    p.matching_s = std::chrono::duration<double>(t1 - t0).count();
+    p.estimation_s = seconds_since(t1);
+    return p;
+  }
+
+  // Registers candidate to origin; with a prediction, a result below the guided trigger is
+  // retried on guided matches (descriptor matchers only) and the better-supported one kept.
+  // Untimed (times null: register_features, which another thread may call) it neither reads
+  // nor changes the pipeline's state.
+  RigidResult register_timed(const Features& origin, const Features& candidate, StageTimes* times,
+                             const Pose* prediction) {
+    std::optional<Prefetched> made;
+    if (times && !prefetched_.empty()) {
+      if (auto it = prefetched_.find({origin.frame_index, candidate.frame_index}); it != prefetched_.end()) {
+        made = std::move(it->second);
+        prefetched_.erase(it);
+      }
+    }
+    Prefetched p = made ? std::move(*made) : unguided(origin, candidate);
+    const auto t1 = Clock::now();
+    RigidResult r = std::move(p.r);
     if constexpr (!traits::gives_correspondences_v<Matcher, Features>) {
       const GuidedSettings& g = settings.guided;
       if (prediction && g.enabled && (!r.valid || r.inliers < g.trigger_inliers)) {
@@ -257,8 +302,8 @@ class Pipeline {
     }
     check_rotation_rate(r, origin, candidate);
     if (times) {
-      times->matching_s += std::chrono::duration<double>(t1 - t0).count();
-      times->ransac_s += seconds_since(t1);
+      times->matching_s += p.matching_s;
+      times->ransac_s += p.estimation_s + seconds_since(t1);
       ++times->registrations;
     }
     return r;
@@ -506,6 +551,7 @@ class Pipeline {
   std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
   std::optional<Pose> velocity_;  ///< motion per frame of the last keyframe step
+  std::map<std::pair<std::size_t, std::size_t>, Prefetched> prefetched_;  ///< (reference, frame) -> its registration
   std::vector<std::pair<std::size_t, Pose>> anchors_;  ///< the current window's registered frames: index, T_ref_frame
   int segment_ = 0;
   bool pending_start_ = false;

@@ -82,6 +82,7 @@ struct VerifySettings {
 /// to the best-supported frame itself, which needs no check. Costs a registration per try.
 struct IfsSelector {
   VerifySettings verify;
+  static constexpr bool evaluates_every_position = true;
   std::string name() const { return "ifs"; }
   Selection select(Window& w) const {
     std::vector<int> inl(w.size());

@@ -312,6 +312,7 @@ inline bool passes_ratio_test(float best, float second, float ratio) noexcept {
 class BruteForceMatcher {
  public:
   MatcherSettings settings;
+  static constexpr bool matches_concurrently = true;  ///< match() keeps no state
 
   BruteForceMatcher() = default;
   explicit BruteForceMatcher(MatcherSettings s) : settings(s) {}
