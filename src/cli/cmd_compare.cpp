@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <map>
 #include <memory>
@@ -56,6 +57,7 @@ struct CompareArgs {
   std::vector<std::string> matchers = {"bf"};
   std::vector<std::string> run_options;  ///< passed to every `ifs run`
   std::string models = "ifs";  ///< which runs fuse their model: ifs | all | none
+  unsigned jobs = 1;           ///< `ifs run` processes at once
 };
 
 /// A run's numbers the tables print; NaN ("-") where the run failed or has no ATE.
@@ -190,12 +192,10 @@ std::string safe_name(std::string s) {
   return s;
 }
 
-// Runs `ifs run ...` in a child process; fills wall/cpu/rss and ok/error.
-void run_child(RunRow& row, const std::vector<std::string>& args) {
+// A finished `ifs run` child's figures: wall/cpu/rss and ok/error.
+void take_child(RunRow& row, const ChildResult& c, std::chrono::steady_clock::time_point started) {
   const std::string err = (row.dir / "run.err").string();
-  const auto t0 = std::chrono::steady_clock::now();
-  const ChildResult c = run_self(args, (row.dir / "run.out").string(), err);
-  row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const rusage& ru = c.usage;
   row.cpu_s = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   row.peak_rss_mb = double(ru.ru_maxrss) / 1024.0;
@@ -204,6 +204,30 @@ void run_child(RunRow& row, const std::vector<std::string>& args) {
     row.error = last_line(slurp(err));
     if (row.error.empty())
       row.error = WIFSIGNALED(c.status) ? "killed by signal " + std::to_string(WTERMSIG(c.status)) : "failed";
+  }
+}
+
+// Runs every row's `ifs run` (args[i] for rows[i]), `jobs` child processes at a time; `done`
+// sees each as it ends. Each child's CPU time and peak RSS are its own (wait4), its wall time
+// from its start to its end.
+void run_children(std::vector<RunRow>& rows, const std::vector<std::vector<std::string>>& args, unsigned jobs,
+                  const std::function<void()>& done) {
+  using Clock = std::chrono::steady_clock;
+  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
+  std::size_t next = 0;
+  while (next < rows.size() || !running.empty()) {
+    while (next < rows.size() && running.size() < std::max(1u, jobs)) {
+      const RunRow& r = rows[next];
+      const pid_t pid = spawn_self(args[next], (r.dir / "run.out").string(), (r.dir / "run.err").string());
+      running.emplace(pid, std::make_pair(next++, Clock::now()));
+    }
+    pid_t which = -1;
+    const ChildResult c = wait_child(-1, &which);
+    const auto it = running.find(which);
+    if (it == running.end()) continue;  // (not one of ours)
+    take_child(rows[it->second.first], c, it->second.second);
+    running.erase(it);
+    done();
   }
 }
 
@@ -364,6 +388,9 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
          return s.empty() ? std::string("none") : s;
        }())
     << ").</p>\n";
+  if (a.jobs > 1)
+    h << "<p>The runs ran " << a.jobs << " at a time (<code>-j " << a.jobs
+      << "</code>), each in its own process: their wall times share the cores, so compare their CPU times.</p>\n";
   h << "<h2>Results (Table I)</h2>\n<table id=\"results\"><tr><th>input</th><th>method</th><th>ATE RMSE [m]</th>"
        "<th>RPE [m/s]</th><th>RPE [deg/s]</th><th>coverage</th><th>consistent</th><th>frames</th><th>keyframes</th><th>segments</th><th>longest segment</th>"
        "<th>wall [s]</th><th>CPU [s]</th><th>CPU load</th><th>peak RSS [MB]</th><th>status</th></tr>\n";
@@ -519,8 +546,7 @@ void run_compare(const CompareArgs& a) {
   }
 
   std::vector<RunRow> rows;
-  Progress progress("compare", a.inputs.size() * methods.size());
-  std::size_t done = 0;
+  std::vector<std::vector<std::string>> child_args;
   for (const auto& in : a.inputs) {
     const std::string in_name = fs::path(in).lexically_normal().filename().string().empty()
                                     ? fs::path(in).lexically_normal().parent_path().filename().string()
@@ -537,34 +563,38 @@ void run_compare(const CompareArgs& a) {
       for (const auto& x : a.run_options) args.push_back(x);
       for (const auto& x : m.args) args.push_back(x);
       if (!fuses_model(a.models, args)) args.push_back("--no-map");
-      run_child(r, args);
-      if (r.ok) {
-        try {
-          r.rec = read_run_record(r.dir.string());
-          r.fig = figures_of(*r.rec);
-        } catch (const InputError& e) {
-          r.ok = false;
-          r.error = e.what();
-        }
-      }
-      if (r.ok && gts[in]) {
-        const Trajectory& gt = *gts[in];
-        const auto t_of = frame_times(*r.rec);
-        r.coverage = coverage_of(*r.rec, t_of, gt);
-        try {
-          RpeOptions o;
-          o.delta = 1.0;
-          o.unit = DeltaUnit::kSeconds;
-          const RpeResult rpe = relative_pose_error(gt, r.rec->trajectory, o);
-          r.rpe_m_per_s = rpe.translation.rmse;
-          r.rpe_deg_per_s = rpe.rotation_deg.rmse;
-        } catch (const std::exception&) {
-          // too few keyframes a second apart: no RPE
-        }
-        r.consistent = consistent_coverage_of(*r.rec, t_of, gt);
-      }
       rows.push_back(std::move(r));
-      progress.update(++done);
+      child_args.push_back(std::move(args));
+    }
+  }
+  Progress progress("compare", rows.size());
+  std::size_t done = 0;
+  run_children(rows, child_args, a.jobs, [&] { progress.update(++done); });
+  for (RunRow& r : rows) {
+    if (r.ok) {
+      try {
+        r.rec = read_run_record(r.dir.string());
+        r.fig = figures_of(*r.rec);
+      } catch (const InputError& e) {
+        r.ok = false;
+        r.error = e.what();
+      }
+    }
+    if (r.ok && gts[r.input]) {
+      const Trajectory& gt = *gts[r.input];
+      const auto t_of = frame_times(*r.rec);
+      r.coverage = coverage_of(*r.rec, t_of, gt);
+      try {
+        RpeOptions o;
+        o.delta = 1.0;
+        o.unit = DeltaUnit::kSeconds;
+        const RpeResult rpe = relative_pose_error(gt, r.rec->trajectory, o);
+        r.rpe_m_per_s = rpe.translation.rmse;
+        r.rpe_deg_per_s = rpe.rotation_deg.rmse;
+      } catch (const std::exception&) {
+        // too few keyframes a second apart: no RPE
+      }
+      r.consistent = consistent_coverage_of(*r.rec, t_of, gt);
     }
   }
   progress.finish();
@@ -627,6 +657,9 @@ void run_compare(const CompareArgs& a) {
        << fmt(r.cpu_s, 2) << " | " << fmt(load, 0) << "% | " << fmt(r.peak_rss_mb, 0) << " | "
        << (r.ok ? std::string("ok") : "failed: " + r.error) << " |\n";
   }
+  if (a.jobs > 1)
+    md << "\nThe runs ran " << a.jobs << " at a time (-j " << a.jobs
+       << "), each in its own process: their wall times share the cores, so compare their CPU times.\n";
   std::ofstream(dir / "results.json") << all.dump(2) << '\n';
   write_report(a, rows, gts, dir / "report.html");
   std::size_t failed = 0;
@@ -642,6 +675,10 @@ void add_compare_command(CLI::App& app) {
       "compare", "Run a matrix of methods on identical frames; tables (md, csv, json) and an HTML report");
   cmd->add_option("INPUT", a->inputs, "Data-set folders or .oni files")->required();
   cmd->add_option("--out", a->out_dir, "Output folder (results.md/.csv/.json, report.html, runs/)")->required();
+  cmd->add_option("-j,--jobs", a->jobs,
+                  "Runs at once, each in its own process (wall times then share the cores: compare CPU times)")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 64u));
   cmd->add_option("--plan", a->plan, "JSON plan: {\"methods\": [{\"name\": ..., \"args\": [ifs run options]}]}");
   cmd->add_option("--selectors", a->selectors, "Selectors to run (without --plan)")->delimiter(',')->capture_default_str();
   cmd->add_option("--features", a->features, "Feature types to run (without --plan)")->delimiter(',')->capture_default_str();

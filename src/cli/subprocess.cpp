@@ -6,14 +6,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <stdexcept>
 
 namespace ifs::cli {
 
 bool ChildResult::succeeded() const { return WIFEXITED(status) && WEXITSTATUS(status) == 0; }
 
-ChildResult run_self(const std::vector<std::string>& args, const std::string& stdout_path,
-                     const std::string& stderr_path) {
+pid_t spawn_self(const std::vector<std::string>& args, const std::string& stdout_path, const std::string& stderr_path) {
   std::vector<std::string> store = args;
   std::string self = "/proc/self/exe";
   std::vector<char*> argv;
@@ -31,9 +31,23 @@ ChildResult run_self(const std::vector<std::string>& args, const std::string& st
     ::execv(argv[0], argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+ChildResult wait_child(pid_t pid, pid_t* which) {
   ChildResult r;
-  ::wait4(pid, &r.status, 0, &r.usage);
+  pid_t got = -1;
+  do {
+    got = ::wait4(pid, &r.status, 0, &r.usage);
+  } while (got < 0 && errno == EINTR);
+  if (got < 0) throw std::runtime_error("ifs: no child process to wait for");
+  if (which) *which = got;
   return r;
+}
+
+ChildResult run_self(const std::vector<std::string>& args, const std::string& stdout_path,
+                     const std::string& stderr_path) {
+  return wait_child(spawn_self(args, stdout_path, stderr_path));
 }
 
 }  // namespace ifs::cli

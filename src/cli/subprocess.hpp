@@ -5,6 +5,7 @@
 #pragma once
 
 #include <sys/resource.h>
+#include <sys/types.h>
 
 #include <string>
 #include <vector>
@@ -21,5 +22,13 @@ struct ChildResult {
 /// stay the parent's when a path is empty. Throws std::runtime_error when fork fails.
 ChildResult run_self(const std::vector<std::string>& args, const std::string& stdout_path = "",
                      const std::string& stderr_path = "");
+
+/// Starts `/proc/self/exe ARGS...` as run_self does, without waiting: its process id.
+pid_t spawn_self(const std::vector<std::string>& args, const std::string& stdout_path = "",
+                 const std::string& stderr_path = "");
+
+/// Waits for any child spawn_self started (pid set), or for `pid`: which one ended, and how.
+/// Throws std::runtime_error when there is none to wait for.
+ChildResult wait_child(pid_t pid, pid_t* which = nullptr);
 
 }  // namespace ifs::cli

@@ -213,6 +213,42 @@ TEST(CompareModels, WithoutTheViewerLibraryTheReportSaysSoAndKeepsThePictures) {
   EXPECT_NE(html.find("no model (the run wrote neither mesh.ply nor map.ply)"), std::string::npos);
 }
 
+// -j 3: the three runs at once, each its own process; the rows, their order and their figures
+// are those of one run at a time (bar the times), and the tables say how the runs ran.
+TEST(CompareJobs, RunsAtOnceGiveTheSameRowsAndTheTablesSaySo) {
+  const fs::path out = scratch("compare-jobs");
+  const fs::path plan = out / "plan.json";
+  std::ofstream(plan) << R"({"methods": [
+      {"name": "ifs", "args": ["--selector", "ifs"]},
+      {"name": "consecutive", "args": ["--selector", "consecutive"]},
+      {"name": "broken", "args": ["--selector", "manual", "--keyframes", "/nonexistent/list.txt"]}]})";
+  nlohmann::json j[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string jobs = k == 0 ? "1" : "3";
+    const fs::path o = out / ("j" + jobs);
+    const CliResult r = run_ifs("compare " + q(data("7scenes-seq")) + " --last 39 --stride 2 --models none --plan " +
+                                q(plan) + " -j " + jobs + " --out " + q(o));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    j[k] = nlohmann::json::parse(slurp(o / "results.json"));
+    const std::string md = slurp(o / "results.md");
+    EXPECT_EQ(md.find("at a time") != std::string::npos, k == 1) << md;
+  }
+  ASSERT_EQ(j[0].size(), 3u);
+  ASSERT_EQ(j[1].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(j[0][i]["method"], j[1][i]["method"]);
+    EXPECT_EQ(j[0][i]["ok"], j[1][i]["ok"]);
+    EXPECT_EQ(j[0][i]["error"], j[1][i]["error"]);
+    EXPECT_EQ(j[0][i]["ate_rmse_m"], j[1][i]["ate_rmse_m"]);
+    EXPECT_EQ(j[0][i]["counts"], j[1][i]["counts"]);
+  }
+  EXPECT_TRUE(j[1][0]["ok"]);
+  EXPECT_FALSE(j[1][2]["ok"]);
+  EXPECT_EQ(slurp(out / "j1" / "runs" / "7scenes-seq" / "ifs" / "trajectory.tum"),
+            slurp(out / "j3" / "runs" / "7scenes-seq" / "ifs" / "trajectory.tum"));
+  EXPECT_NE(run_ifs("compare " + q(data("7scenes-seq")) + " -j 0 --out " + q(out / "j0")).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace ifs::test
 
