@@ -73,3 +73,20 @@ add_executable(ifs_bench_backend_memory ${CMAKE_CURRENT_SOURCE_DIR}/bench_backen
 target_link_libraries(ifs_bench_backend_memory PRIVATE ifs::odometry)
 target_compile_definitions(ifs_bench_backend_memory PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
 ifs_target_warnings(ifs_bench_backend_memory)
+
+# The frame decoders side by side (OpenCV, libturbojpeg, libspng): built where Debian's
+# libturbojpeg0-dev and libspng-dev are installed (scripts/setup.sh installs them).
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IFS_TURBOJPEG QUIET IMPORTED_TARGET libturbojpeg)
+  pkg_check_modules(IFS_SPNG QUIET IMPORTED_TARGET spng)
+endif()
+if(IFS_TURBOJPEG_FOUND AND IFS_SPNG_FOUND)
+  add_executable(ifs_bench_decode ${CMAKE_CURRENT_SOURCE_DIR}/bench_decode.cpp)
+  target_link_libraries(ifs_bench_decode PRIVATE PkgConfig::IFS_TURBOJPEG PkgConfig::IFS_SPNG ${OpenCV_LIBS})
+  target_include_directories(ifs_bench_decode PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(ifs_bench_decode PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
+  ifs_target_warnings(ifs_bench_decode)
+else()
+  message(STATUS "ifs: ifs_bench_decode not built (needs libturbojpeg0-dev and libspng-dev)")
+endif()
