@@ -198,7 +198,6 @@ class Pipeline {
       const auto& f = *buffer_[i].features;
       frames.push_back({buffer_[i].frame.index, buffer_[i].frame.timestamp_s, f.sharpness, f.size()});
     }
-    prefetch(n, ref);
     return Window(
         ref.frame_index, std::move(frames),
         [this, features = ref.features](std::size_t pos) { return register_position(*features, pos); },
@@ -240,8 +239,8 @@ class Pipeline {
       return estimator.estimate(c);
   }
 
-  // The registrations of the first n buffered frames to `ref` that the window will ask for,
-  // made now on `parallel` (see there); register_timed takes them from prefetched_.
+  // The registrations of the first n buffered frames to `ref` that the selector is about to ask
+  // for, made now on `parallel` (see there); register_timed takes them from prefetched_.
   void prefetch(std::size_t n, const Reference& ref) {
     prefetched_.clear();
     if (!parallel || n < 2 || !traits::selector_evaluates_every_position(selector) ||
@@ -249,7 +248,13 @@ class Pipeline {
       return;
     std::vector<Prefetched> done(n);
     parallel(n, [&](std::size_t i) { done[i] = unguided(*ref.features, *buffer_[i].features); });
-    for (std::size_t i = 0; i < n; ++i) prefetched_.emplace(std::make_pair(ref.frame_index, buffer_[i].frame.index), std::move(done[i]));
+    for (std::size_t i = 0; i < n; ++i) {
+      // Timed now (summed over the threads), so that the selector's own time stays its own.
+      times_.matching_s += done[i].matching_s;
+      times_.ransac_s += done[i].estimation_s;
+      done[i].matching_s = done[i].estimation_s = 0.0;
+      prefetched_.emplace(std::make_pair(ref.frame_index, buffer_[i].frame.index), std::move(done[i]));
+    }
   }
 
   struct Prefetched {
@@ -374,6 +379,7 @@ class Pipeline {
     // ready() (manual), which may look further, up to max_buffer.
     const std::size_t n = traits::has_ready_v<Selector> ? buffer_.size() : std::min(buffer_.size(), settings.window_size);
     Window w = make_window(n);
+    prefetch(n, reference_of(*origin_));
     Selection sel = decide(w, out, false);
 
     if (sel.chosen) {
@@ -388,6 +394,7 @@ class Pipeline {
         sel.rule != Selection::Rule::kEnd) {
       // A dead end: the keyframe before the origin may still reach the frames after it.
       Window back = make_window(n, *previous_);
+      prefetch(n, *previous_);
       const Selection bsel = decide(back, out, true);
       if (bsel.chosen) {
         ++times_.backtracks;
