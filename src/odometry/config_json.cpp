@@ -33,6 +33,7 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"depth_weighted", c.depth_weighted},
                             {"robust_scale_m", c.robust_scale_m},
                             {"max_sigma_m", c.max_sigma_m},
+                            {"ransac_prerejection", c.ransac_prerejection},
                             {"max_rotation_rate_dps", c.max_rotation_rate_dps},
                             {"selector_stride", c.selector_stride},
                             {"verify", c.verify.enabled},

@@ -89,6 +89,23 @@ TEST(Ransac, RecoversKnownTransformWithHalfOutliersAndNoise) {
   for (int i : r.inlier_indices) EXPECT_LT((c.origin[i] - r.T_origin_candidate * c.candidate[i]).norm(), 0.04);
 }
 
+// Pre-rejection skips only samples no rigid motion makes all-inlier: over outlier shares from
+// none to 80%, with and without it, the same draws, the same inliers and the same motion.
+TEST(Ransac, PrerejectionChangesNoResult) {
+  for (double outliers : {0.0, 0.3, 0.6, 0.8})
+    for (std::uint64_t seed : {3u, 5u}) {
+      const Correspondences c = synthetic(known_transform(), 300, outliers, 0.008, seed);
+      RansacSettings on, off;
+      off.prerejection = false;
+      const RigidResult a = RansacSvdEstimator(on).estimate(c), b = RansacSvdEstimator(off).estimate(c);
+      ASSERT_TRUE(a.valid) << outliers;
+      EXPECT_EQ(a.iterations, b.iterations) << outliers;
+      EXPECT_EQ(a.inlier_indices, b.inlier_indices) << outliers;
+      EXPECT_TRUE(a.T_origin_candidate.isApprox(b.T_origin_candidate, 1e-12)) << outliers;
+      EXPECT_LT((a.T_origin_candidate.translation() - known_transform().translation()).norm(), 0.01) << outliers;
+    }
+}
+
 TEST(Ransac, DeterministicForAGivenSeed) {
   const Correspondences c = synthetic(known_transform(), 300, 0.6, 0.01, 11);
   RansacSvdEstimator a, b;

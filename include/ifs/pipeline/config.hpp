@@ -75,6 +75,7 @@ struct PipelineConfig {
   int min_inliers = RansacSettings{}.min_inliers;
   bool depth_weighted = RansacSettings{}.depth_weighted_refit;
   double robust_scale_m = RansacSettings{}.robust_scale_m;
+  bool ransac_prerejection = RansacSettings{}.prerejection;  ///< RansacSettings::prerejection
   /// RANSAC results whose inliers determine the candidate's position worse than this one-sigma
   /// bound [m] are invalid (RansacSettings::max_translation_sigma_m; 0: off). 0.05 was chosen
   /// on the tune hallways (0.03-0.08 tried) and left 7-Scenes unchanged; see README.
@@ -132,6 +133,7 @@ struct PipelineConfig {
     rs.depth_weighted_refit = depth_weighted;
     rs.robust_scale_m = robust_scale_m;
     rs.max_translation_sigma_m = max_sigma_m;
+    rs.prerejection = ransac_prerejection;
     return rs;
   }
   /// The matcher's settings.
@@ -177,6 +179,7 @@ inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
     c.guided.enabled = false;
     c.dense_fallback = false;
     c.max_sigma_m = 0.0;
+    c.ransac_prerejection = false;
     c.max_rotation_rate_dps = 0.0;
     c.backend.loops = c.backend.rejoin = c.backend.optimize = false;
     c.backend.local_edges = 0;

@@ -48,6 +48,11 @@ struct RansacSettings {
   double max_translation_sigma_m = 0.0;
   DepthNoiseModel noise;
   std::uint64_t seed = 0x1f5eedULL;  ///< each estimate() starts from this seed: same input, same output
+  /// Skip a sample whose pairs' distances differ between origin and candidate by more than twice
+  /// the inlier threshold before fitting it: no rigid motion takes all four within the
+  /// threshold, so it is not an all-inlier sample (a rigid motion keeps distances). The draw
+  /// still counts as an iteration. It only saves time, most where few matches are right.
+  bool prerejection = true;
 };
 
 /// RANSAC + SVD rigid estimator: a RigidEstimator (pipeline/contracts.hpp). Its results have
@@ -78,6 +83,7 @@ class RansacSvdEstimator {
     int max_iter = settings.max_iterations;
     int degenerate = 0;
     int it = 0;
+    const double max_stretch = 2.0 * settings.inlier_threshold_m;
     for (; it < max_iter; ++it) {
       draw_sample(rng, n, sample);
       if (is_degenerate(c, sample)) {
@@ -85,6 +91,7 @@ class RansacSvdEstimator {
         if (++degenerate < 10 * settings.max_iterations) --it;
         continue;
       }
+      if (settings.prerejection && !keeps_distances(c, sample, max_stretch)) continue;
       const auto T = fit_rigid(c, &sample);
       if (!T) continue;
       const int count = count_inliers(c, *T, thr2);
@@ -178,6 +185,19 @@ class RansacSvdEstimator {
     }
   }
 
+  // Whether every pair of the sample is as far apart in the candidate as in the origin, within
+  // `tolerance`: true for any sample whose points a rigid motion puts within tolerance / 2.
+  static bool keeps_distances(const Correspondences& c, const std::vector<int>& s, double tolerance) {
+    for (std::size_t a = 0; a < s.size(); ++a)
+      for (std::size_t b = a + 1; b < s.size(); ++b) {
+        const std::size_t i = std::size_t(s[a]), j = std::size_t(s[b]);
+        const double d_origin = (c.origin[i] - c.origin[j]).norm();
+        const double d_candidate = (c.candidate[i] - c.candidate[j]).norm();
+        if (std::abs(d_origin - d_candidate) > tolerance) return false;
+      }
+    return true;
+  }
+
   // Near-collinear or coincident samples fix no rotation: reject them when the second
   // principal extent of either side is below min_sample_spread_m.
   bool is_degenerate(const Correspondences& c, const std::vector<int>& s) const {
@@ -192,7 +212,8 @@ class RansacSvdEstimator {
         C += d * d.transpose();
       }
       C /= double(s.size());
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C, Eigen::EigenvaluesOnly);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+      es.computeDirect(C, Eigen::EigenvaluesOnly);  // closed form: a 3x3 needs no iterations
       if (es.eigenvalues()(1) < min_var) return true;  // ascending: (1) is the middle one
     }
     return false;
