@@ -14,6 +14,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "png_decoder.hpp"
+
 #include <ifs/core/error.hpp>
 #include <ifs/opencv/cv_adaptors.hpp>
 
@@ -102,10 +104,14 @@ void check_pnm(const std::vector<unsigned char>& b, const std::string& path) {
                                std::to_string(v[2]) + ") needs " + std::to_string(need));
 }
 
+bool is_png(const std::vector<unsigned char>& b) {
+  static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  return b.size() >= 8 && std::equal(png_sig, png_sig + 8, b.begin());
+}
+
 void check_complete(const std::vector<unsigned char>& b, const std::string& path) {
   if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return check_jpeg(b, path);
-  static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  if (b.size() >= 8 && std::equal(png_sig, png_sig + 8, b.begin())) return check_png(b, path);
+  if (is_png(b)) return check_png(b, path);
   if (b.size() >= 3 && b[0] == 'P' && (b[1] == '5' || b[1] == '6') && std::isspace(b[2]))
     return check_pnm(b, path);
   // Other formats (TIFF, BMP, ...): left to the decoder.
@@ -114,6 +120,10 @@ void check_complete(const std::vector<unsigned char>& b, const std::string& path
 cv::Mat decode(const std::string& path) {
   const std::vector<unsigned char> bytes = read_bytes(path);
   check_complete(bytes, path);
+  if (is_png(bytes)) {  // the kinds RGB-D data sets use, faster than OpenCV's libpng
+    cv::Mat png = detail::decode_png(bytes, path);
+    if (!png.empty()) return png;
+  }
   cv::Mat m;
   try {
     m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);

@@ -16,6 +16,7 @@
 
 #include <ifs/core/error.hpp>
 #include <ifs/openni2/oni.hpp>
+#include <ifs/pipeline/decorators.hpp>
 
 #include "oni_test_util.hpp"
 #include "test_data.hpp"
@@ -123,6 +124,40 @@ TEST(OniWriter, WrittenFileReadsBackThroughOpenOni) {
     ++i;
   }
   EXPECT_EQ(i, 10u);
+}
+
+// A recording's JPEG colour is decoded when a frame's DeferredFrame is called: frames taken
+// deferred (decoded out of order) are the frames next() gives, and a stride over the recording
+// gives every k-th of them.
+TEST(OniWriter, DeferredAndStridedFramesAreTheFramesPlayedInOrder) {
+  const fs::path out = scratch("oni-deferred") / "first12.oni";
+  test::SevenScenesFrames source(12);
+  ASSERT_EQ(write_oni(source, out.string()), 12u);
+  std::vector<Frame> played;
+  auto a = open_oni(out.string());
+  while (auto f = a->next()) played.push_back(std::move(*f));
+  ASSERT_EQ(played.size(), 12u);
+  auto same = [](const Frame& x, const Frame& y) {
+    if (x.index != y.index || x.color.width != y.color.width || x.color.height != y.color.height) return false;
+    for (int v = 0; v < x.color.height; ++v)
+      if (std::memcmp(x.color.row(v), y.color.row(v), std::size_t(x.color.width) * 3) != 0) return false;
+    for (int v = 0; v < x.depth.height(); ++v)
+      for (int u = 0; u < x.depth.width(); ++u)
+        if (x.depth.raw(u, v) != y.depth.raw(u, v)) return false;
+    return true;
+  };
+  auto b = open_oni(out.string());
+  std::vector<DeferredFrame> later;
+  while (auto d = b->next_deferred()) later.push_back(std::move(*d));
+  ASSERT_EQ(later.size(), 12u);
+  for (std::size_t i = later.size(); i-- > 0;) EXPECT_TRUE(same(later[i](), played[i])) << "frame " << i;
+  RangeSource strided(open_oni(out.string()), RangeOptions{1, std::size_t(-1), 4});
+  std::vector<std::size_t> got;
+  while (auto f = strided.next()) {
+    EXPECT_TRUE(same(*f, played[f->index])) << "frame " << f->index;
+    got.push_back(f->index);
+  }
+  EXPECT_EQ(got, (std::vector<std::size_t>{1, 5, 9}));
 }
 
 /// Depth patterns that exercise every code of the 16zT coder: runs, small and medium steps,
