@@ -206,9 +206,9 @@ void add_run_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--ransac-iterations", a->config.ransac_iterations, "RANSAC hypotheses at most")->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_flag_callback("--no-prerejection", [a] { a->config.ransac_prerejection = false; },
-                         "RANSAC fits every sample, also those whose point distances no rigid motion keeps (the papers' "
-                         "RANSAC; slower, most where few matches are right)");
+  cmd->add_flag("--prerejection", a->config.ransac_prerejection,
+                "RANSAC skips samples whose point distances no rigid motion keeps (faster where few matches are "
+                "right; may change a registration where such a sample's hypothesis had the most inliers)");
   cmd->add_option("--min-inliers", a->config.min_inliers, "Inliers for a valid registration")->capture_default_str();
   cmd->add_flag("--depth-weighted", a->config.depth_weighted, "Weight the least-squares refit by Kinect depth noise (z^2)");
   cmd->add_option("--robust-scale", a->config.robust_scale_m, "Cauchy scale [m] of a reweighted refit on the inliers (0: off)")

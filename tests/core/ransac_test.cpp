@@ -96,6 +96,7 @@ TEST(Ransac, PrerejectionChangesNoResult) {
     for (std::uint64_t seed : {3u, 5u}) {
       const Correspondences c = synthetic(known_transform(), 300, outliers, 0.008, seed);
       RansacSettings on, off;
+      on.prerejection = true;
       off.prerejection = false;
       const RigidResult a = RansacSvdEstimator(on).estimate(c), b = RansacSvdEstimator(off).estimate(c);
       ASSERT_TRUE(a.valid) << outliers;

@@ -51,8 +51,10 @@ struct RansacSettings {
   /// Skip a sample whose pairs' distances differ between origin and candidate by more than twice
   /// the inlier threshold before fitting it: no rigid motion takes all four within the
   /// threshold, so it is not an all-inlier sample (a rigid motion keeps distances). The draw
-  /// still counts as an iteration. It only saves time, most where few matches are right.
-  bool prerejection = true;
+  /// still counts as an iteration. It saves time, most where few matches are right, but not
+  /// always nothing else: a hypothesis from such a sample can have had the most inliers (on
+  /// 7-Scenes 1-2 keyframe choices of some strides change), hence off by default.
+  bool prerejection = false;
 };
 
 /// RANSAC + SVD rigid estimator: a RigidEstimator (pipeline/contracts.hpp). Its results have
