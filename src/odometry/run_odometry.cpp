@@ -19,6 +19,7 @@
 #include <ifs/core/threads.hpp>
 #include <ifs/mapping/mesh_settings.hpp>
 #include <ifs/odometry/odometry.hpp>
+#include <ifs/opencv/klt.hpp>
 #ifdef IFS_HAVE_CERES
 #include <ifs/ceres/pose_graph_optimizer.hpp>
 #endif
@@ -177,8 +178,18 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     KeyframeGraph<FrameData>::RegisterDense dense;
     if (p.estimator.dense_available())
       dense = [&p](const FrameData& o, const FrameData& c, const Pose& initial) { return p.estimator.estimate_dense(o, c, initial); };
-    graph.emplace(bs, [&p](const FrameData& o, const FrameData& c) { return p.register_features(o, c); }, std::move(dense),
-                  std::move(opt));
+    // KLT through every frame (the chain) cannot reach keyframes far apart in time: their frames
+    // are gone, and the chain is the front-end's, changing on its thread meanwhile. The back-end
+    // tracks KLT directly from keyframe to keyframe (the same for any thread count).
+    std::shared_ptr<const AnyWindowMatcher> direct;
+    if (config.correspondence == "klt") direct = std::make_shared<const AnyWindowMatcher>(KltMatcher{});
+    graph.emplace(
+        bs,
+        [&p, direct](const FrameData& o, const FrameData& c) {
+          if (!direct) return p.register_features(o, c);
+          return p.estimator.estimate(direct->match(o, c), o, c);
+        },
+        std::move(dense), std::move(opt));
   }
   // The features of the frames still in the pipeline, for the keyframes the back-end keeps.
   std::deque<std::shared_ptr<const FrameData>> recent;
