@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// The frame decoders side by side on the same files: OpenCV's imdecode (what the folder sources
-// use) against libturbojpeg (JPEG colour: accurate and fast DCT, and decoding to grey or at half
+// The frame decoders side by side on the same files: OpenCV's imdecode and ifs's own PNG
+// decoder (libdeflate; what the folder sources use for PNG) against libturbojpeg (JPEG colour: accurate and fast DCT, and decoding to grey or at half
 // scale, which is all that feature extraction needs) and libspng (16-bit PNG depth), in memory,
 // so that the figures are decoding alone. Prints a markdown table of milliseconds per image.
 //
@@ -19,6 +19,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <spng.h>
 #include <turbojpeg.h>
+
+#include "../src/opencv/png_decoder.hpp"
 
 namespace {
 
@@ -98,6 +100,7 @@ int main(int argc, char** argv) try {
       {"colour JPEG 640x480", "libturbojpeg (grey, fast DCT)", ms_per_image(jpg, turbo(TJPF_GRAY, TJFLAG_FASTDCT, 1))},
       {"colour JPEG 640x480", "libturbojpeg (BGR, half scale)", ms_per_image(jpg, turbo(TJPF_BGR, TJFLAG_FASTDCT, 2))},
       {"depth PNG 16-bit 640x480", "OpenCV imdecode", ms_per_image(png, [](const Bytes& b) { check(!cv::imdecode(b, cv::IMREAD_UNCHANGED).empty(), "OpenCV"); })},
+      {"depth PNG 16-bit 640x480", "ifs (libdeflate)", ms_per_image(png, [](const Bytes& b) { check(!ifs::detail::decode_png(b, "png").empty(), "ifs"); })},
       {"depth PNG 16-bit 640x480", "libspng", ms_per_image(png, spng(true))},
       {"depth PNG 16-bit 640x480", "libspng (no CRC check)", ms_per_image(png, spng(false))},
   };
