@@ -279,18 +279,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
   OrderedPool<bool> registrations(threads > 1 ? threads : 0);
   if (threads > 1)
     p.parallel = [&registrations](std::size_t n, const std::function<void(std::size_t)>& body) {
-      for (std::size_t i = 0; i < n; ++i)
-        registrations.submit([&body, i] {
-          body(i);
-          return true;
-        });
-      std::exception_ptr first;
-      for (std::size_t i = 0; i < n; ++i) try {
-          registrations.pop();
-        } catch (...) {
-          if (!first) first = std::current_exception();
-        }
-      if (first) std::rethrow_exception(first);
+      parallel_for(registrations, n, body);
     };
   const std::size_t max_ahead = threads > 1 ? 2 * std::size_t(threads) + 2 : 1;
   bool more = true;

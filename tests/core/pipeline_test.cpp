@@ -399,12 +399,7 @@ TEST(Pipeline, RegistrationsMadeConcurrentlyGiveTheSameOutput) {
   std::size_t calls = 0, bodies = 0;
   auto parallel = [&](std::size_t n, const std::function<void(std::size_t)>& body) {
     ++calls;
-    for (std::size_t i = 0; i < n; ++i)
-      pool.submit([&body, i] {
-        body(i);
-        return true;
-      });
-    for (std::size_t i = 0; i < n; ++i) pool.pop();
+    parallel_for(pool, n, body);
     bodies += n;
   };
   const StepOutput a = run_synthetic(w, IfsSelector{});

@@ -119,4 +119,23 @@ class OrderedPool {
   bool closed_ = false;
 };
 
+/// Runs body(0), ..., body(n - 1) on `pool` and waits for all of them; then rethrows the first
+/// (lowest i) exception a call threw. The shape of Pipeline::parallel.
+inline void parallel_for(OrderedPool<bool>& pool, std::size_t n, const std::function<void(std::size_t)>& body) {
+  for (std::size_t i = 0; i < n; ++i)
+    pool.submit([&body, i] {
+      body(i);
+      return true;
+    });
+  std::exception_ptr first;
+  for (std::size_t i = 0; i < n; ++i) {
+    try {
+      pool.pop();
+    } catch (...) {
+      if (!first) first = std::current_exception();
+    }
+  }
+  if (first) std::rethrow_exception(first);
+}
+
 }  // namespace ifs
