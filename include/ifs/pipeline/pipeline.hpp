@@ -252,8 +252,7 @@ class Pipeline {
       // Timed now (summed over the threads), so that the selector's own time stays its own.
       times_.matching_s += done[i].matching_s;
       times_.ransac_s += done[i].estimation_s;
-      done[i].matching_s = done[i].estimation_s = 0.0;
-      prefetched_.emplace(std::make_pair(ref.frame_index, buffer_[i].frame.index), std::move(done[i]));
+      prefetched_.emplace(std::make_pair(ref.frame_index, buffer_[i].frame.index), std::move(done[i].r));
     }
   }
 
@@ -285,14 +284,16 @@ class Pipeline {
   // nor changes the pipeline's state.
   RigidResult register_timed(const Features& origin, const Features& candidate, StageTimes* times,
                              const Pose* prediction) {
-    std::optional<Prefetched> made;
-    if (times && !prefetched_.empty()) {
+    Prefetched p;  // a prefetched result's times are zero here: counted when it was made
+    bool found = false;
+    if (times) {
       if (auto it = prefetched_.find({origin.frame_index, candidate.frame_index}); it != prefetched_.end()) {
-        made = std::move(it->second);
+        p.r = std::move(it->second);
         prefetched_.erase(it);
+        found = true;
       }
     }
-    Prefetched p = made ? std::move(*made) : unguided(origin, candidate);
+    if (!found) p = unguided(origin, candidate);
     const auto t1 = Clock::now();
     RigidResult r = std::move(p.r);
     if constexpr (!traits::gives_correspondences_v<Matcher, Features>) {
@@ -558,7 +559,7 @@ class Pipeline {
   std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
   std::optional<Pose> velocity_;  ///< motion per frame of the last keyframe step
-  std::map<std::pair<std::size_t, std::size_t>, Prefetched> prefetched_;  ///< (reference, frame) -> its registration
+  std::map<std::pair<std::size_t, std::size_t>, RigidResult> prefetched_;  ///< (reference, frame) -> its registration
   std::vector<std::pair<std::size_t, Pose>> anchors_;  ///< the current window's registered frames: index, T_ref_frame
   int segment_ = 0;
   bool pending_start_ = false;
