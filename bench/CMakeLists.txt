@@ -11,6 +11,16 @@ function(ifs_add_benchmark name)
   ifs_target_warnings(ifs_bench_${name})
 endfunction()
 
+# ifs_add_bench_program(<name> <libraries...>): a plain program bench_<name>.cpp (prints a table)
+# into ifs_bench_<name>, reading the data as the benchmarks do.
+function(ifs_add_bench_program name)
+  add_executable(ifs_bench_${name} ${CMAKE_CURRENT_SOURCE_DIR}/bench_${name}.cpp)
+  target_link_libraries(ifs_bench_${name} PRIVATE ${ARGN})
+  target_include_directories(ifs_bench_${name} PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(ifs_bench_${name} PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
+  ifs_target_warnings(ifs_bench_${name})
+endfunction()
+
 # The benchmark programs, one line each.
 if(TARGET ifs_flann)
   ifs_add_benchmark(features ifs::opencv ifs::flann ${OpenCV_LIBS})
@@ -24,32 +34,20 @@ endif()
 # The whole pipeline end to end on 7-Scenes (a plain program: prints a table, writes JSON).
 if(TARGET ifs_flann)
   find_package(nlohmann_json 3 REQUIRED)
-  add_executable(ifs_bench_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.cpp)
-  target_link_libraries(ifs_bench_pipeline PRIVATE ifs::opencv ifs::flann nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-  target_include_directories(ifs_bench_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_compile_definitions(ifs_bench_pipeline PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
-  ifs_target_warnings(ifs_bench_pipeline)
+  ifs_add_bench_program(pipeline ifs::opencv ifs::flann nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 endif()
 
 # ORB's two detectors (grid, opencv) on 7-Scenes frames, sharp, gait-blurred and low in contrast
 # (a plain program: prints a markdown table).
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(ifs_bench_orb ${CMAKE_CURRENT_SOURCE_DIR}/bench_orb.cpp)
-target_link_libraries(ifs_bench_orb PRIVATE ifs::opencv ifs::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-target_include_directories(ifs_bench_orb PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(ifs_bench_orb PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
-ifs_target_warnings(ifs_bench_orb)
+ifs_add_bench_program(orb ifs::opencv ifs::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 
 # The registration estimators against OpenCV's rgbd odometry (contrib) and, where PCL 1.13 is
 # installed (libpcl-dev), PCL's ICP / GICP, on 7-Scenes pairs (a plain program, like the above).
 # PCL's config finds VTK, whose MPI target needs the C language: enabled here, for this only.
 if(TARGET opencv_rgbd)
   find_package(nlohmann_json 3 REQUIRED)
-  add_executable(ifs_bench_registration ${CMAKE_CURRENT_SOURCE_DIR}/bench_registration.cpp)
-  target_link_libraries(ifs_bench_registration PRIVATE ifs::opencv nlohmann_json::nlohmann_json ${OpenCV_LIBS} opencv_rgbd)
-  target_include_directories(ifs_bench_registration PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_compile_definitions(ifs_bench_registration PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
-  ifs_target_warnings(ifs_bench_registration)
+  ifs_add_bench_program(registration ifs::opencv nlohmann_json::nlohmann_json ${OpenCV_LIBS} opencv_rgbd)
   enable_language(C)
   find_package(PCL 1.13 QUIET COMPONENTS common registration kdtree filters)
   if(PCL_FOUND)
@@ -69,10 +67,7 @@ else()
 endif()
 
 # Resident memory over a 10,000-frame stream with the mapping back-end (a plain program).
-add_executable(ifs_bench_backend_memory ${CMAKE_CURRENT_SOURCE_DIR}/bench_backend_memory.cpp)
-target_link_libraries(ifs_bench_backend_memory PRIVATE ifs::odometry)
-target_compile_definitions(ifs_bench_backend_memory PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
-ifs_target_warnings(ifs_bench_backend_memory)
+ifs_add_bench_program(backend_memory ifs::odometry)
 
 # The frame decoders side by side (OpenCV, libturbojpeg, libspng): built where Debian's
 # libturbojpeg0-dev and libspng-dev are installed (scripts/setup.sh installs them).
@@ -82,11 +77,7 @@ if(PkgConfig_FOUND)
   pkg_check_modules(IFS_SPNG QUIET IMPORTED_TARGET spng)
 endif()
 if(IFS_TURBOJPEG_FOUND AND IFS_SPNG_FOUND)
-  add_executable(ifs_bench_decode ${CMAKE_CURRENT_SOURCE_DIR}/bench_decode.cpp)
-  target_link_libraries(ifs_bench_decode PRIVATE ifs::opencv PkgConfig::IFS_TURBOJPEG PkgConfig::IFS_SPNG ${OpenCV_LIBS})
-  target_include_directories(ifs_bench_decode PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_compile_definitions(ifs_bench_decode PRIVATE IFS_BENCH_DATA_DIR="${IFS_DATA_DIR}")
-  ifs_target_warnings(ifs_bench_decode)
+  ifs_add_bench_program(decode ifs::opencv PkgConfig::IFS_TURBOJPEG PkgConfig::IFS_SPNG ${OpenCV_LIBS})
 else()
   message(STATUS "ifs: ifs_bench_decode not built (needs libturbojpeg0-dev and libspng-dev)")
 endif()
