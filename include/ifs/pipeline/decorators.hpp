@@ -70,30 +70,29 @@ class DepthRangeSource : public FrameTransform {
   }
 
  protected:
-  Frame apply(Frame frame) const override {
-    const Frame* f = &frame;
-    if (f->depth.empty()) return frame;
-    const int w = f->depth.width(), h = f->depth.height();
+  Frame apply(Frame f) const override {
+    if (f.depth.empty()) return f;
+    const int w = f.depth.width(), h = f.depth.height();
     FramePixels px;
-    px.color = Image<std::uint8_t>::copy_of(f->color);
-    if (f->depth.is_raw()) {
+    px.color = Image<std::uint8_t>::copy_of(f.color);
+    if (f.depth.is_raw()) {
       px.depth_raw = Image<std::uint16_t>(w, h);
       for (int v = 0; v < h; ++v)
         for (int u = 0; u < w; ++u) {
-          const float d = f->depth.at_m(u, v);
-          px.depth_raw(u, v) = (d >= min_m_ && d <= max_m_) ? f->depth.raw(u, v) : 0;
+          const float d = f.depth.at_m(u, v);
+          px.depth_raw(u, v) = (d >= min_m_ && d <= max_m_) ? f.depth.raw(u, v) : 0;
         }
     } else {
       px.depth_m = Image<float>(w, h);
       for (int v = 0; v < h; ++v)
         for (int u = 0; u < w; ++u) {
-          const float d = f->depth.at_m(u, v);
+          const float d = f.depth.at_m(u, v);
           px.depth_m(u, v) = (d >= min_m_ && d <= max_m_) ? d : 0.0f;
         }
     }
-    Frame out = make_owning_frame(std::move(px), f->color_order, f->depth.metres_per_unit, f->intrinsics, f->index,
-                                  f->timestamp_s);
-    out.color_intrinsics = f->color_intrinsics;
+    Frame out = make_owning_frame(std::move(px), f.color_order, f.depth.metres_per_unit, f.intrinsics, f.index,
+                                  f.timestamp_s);
+    out.color_intrinsics = f.color_intrinsics;
     return out;
   }
 

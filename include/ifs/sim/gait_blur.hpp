@@ -160,26 +160,25 @@ class GaitBlurSource : public FrameTransform {
 
  protected:
   // The blur depends on the frame's timestamp alone.
-  Frame apply(Frame frame) const override {
-    Frame* f = &frame;
-    if (f->color.empty()) return frame;
-    const double len = s_.blur_px(f->timestamp_s);
-    if (len < s_.sharp_below_px) return frame;
+  Frame apply(Frame f) const override {
+    if (f.color.empty()) return f;
+    const double len = s_.blur_px(f.timestamp_s);
+    if (len < s_.sharp_below_px) return f;
     struct Keep {
       std::shared_ptr<const void> original;
       Image<std::uint8_t> color;
     };
     auto keep = std::make_shared<Keep>();
-    keep->original = f->storage;
+    keep->original = f.storage;
     if (s_.kind == GaitBlurSettings::Kind::kRoll) {
-      const double r_max = 0.5 * std::hypot(double(f->color.width - 1), double(f->color.height - 1));
-      keep->color = roll_blur(f->color, len / std::max(1.0, r_max));
+      const double r_max = 0.5 * std::hypot(double(f.color.width - 1), double(f.color.height - 1));
+      keep->color = roll_blur(f.color, len / std::max(1.0, r_max));
     } else {
-      keep->color = directional_blur(f->color, len, s_.direction_deg);
+      keep->color = directional_blur(f.color, len, s_.direction_deg);
     }
-    f->color = keep->color.view();
-    f->storage = std::move(keep);
-    return frame;
+    f.color = keep->color.view();
+    f.storage = std::move(keep);
+    return f;
   }
 
  private:
