@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -171,6 +172,28 @@ TEST(PointCloud, FromDepthHonoursBudgetWithNormalsFacingTheCamera) {
   }
   // No depth: an empty cloud, not an exception.
   EXPECT_TRUE(cloud_from_depth(Frame{}).empty());
+}
+
+// The clouds' sampler keeps its permutation sparse; it must draw exactly what the plain partial
+// Fisher-Yates over all n indices draws (the clouds, hence every dense result, depend on it).
+TEST(PointCloud, SparseSamplerDrawsWhatTheFullFisherYatesDraws) {
+  auto dense = [](std::size_t n, std::size_t k, std::uint64_t seed) {
+    std::vector<std::size_t> idx(n);
+    for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+    if (k >= n) return idx;
+    std::mt19937_64 rng(seed);
+    for (std::size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + std::size_t(rng() % std::uint64_t(n - i))]);
+    idx.resize(k);
+    std::sort(idx.begin(), idx.end());
+    return idx;
+  };
+  for (std::size_t n : {0u, 1u, 7u, 100u, 5000u, 307200u})
+    for (std::size_t k : {0u, 1u, 3u, 50u, 99u, 3750u, 400000u})
+      for (std::uint64_t seed : {0x1c95eedULL, 42ULL}) {
+        const std::vector<std::size_t> got = detail::sample_indices(n, k, seed);
+        EXPECT_EQ(got, dense(n, k, seed)) << "n " << n << ", k " << k;
+        EXPECT_EQ(got.size(), std::min(n, k));
+      }
 }
 
 TEST(PointCloud, CovariancesArePlaneToPlane) {

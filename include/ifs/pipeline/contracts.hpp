@@ -246,6 +246,10 @@ bool dense_available(const E& estimator) {
 //            the squared radius (inclusive), -1 when none; ties to the lower index
 //   std::vector<int> knn(const Eigen::Vector3d& q, int k) const;   k nearest, nearest first,
 //            ties to the lower index
+// Optional (detail::has_nearest_hint_v, registration/kdtree.hpp; KdTree3 has it):
+//   int nearest(const Eigen::Vector3d& q, double max_d2, double& d2, int hint) const;   the same
+//            answer, from a starting guess (an index, or -1): ICP passes each point's previous
+//            neighbour
 template <class I> using index_build_t = decltype(std::declval<I&>().build(std::declval<const std::vector<Eigen::Vector3d>&>()));
 template <class I> using index_size_t = decltype(std::declval<const I&>().size());
 template <class I>

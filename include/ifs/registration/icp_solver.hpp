@@ -66,18 +66,32 @@ struct IcpPair {
   double w;
 };
 
+/// The pairs at pose T within `max_distance_m`. `hints` (null, or one entry per candidate
+/// point: its origin neighbour so far, -1 for none) seeds an index that takes hints
+/// (has_nearest_hint_v) and is updated with the neighbours found; the pairs do not depend on it.
 template <class Index>
 std::vector<IcpPair> icp_pairs(const PointCloud& origin, const Index& tree, const PointCloud& cand, const Pose& T,
-                               const IcpSettings& s, double max_distance_m) {
+                               const IcpSettings& s, double max_distance_m, std::vector<int>* hints = nullptr) {
   std::vector<IcpPair> pairs;
   pairs.reserve(cand.size());
   const double max2 = max_distance_m * max_distance_m;
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();
   const double s0 = s.depth_noise_base_m;
+  if (hints) hints->resize(cand.size(), -1);
   for (std::size_t i = 0; i < cand.size(); ++i) {
     double d2 = 0.0;
-    const int j = tree.nearest(R * cand.points[i] + t, max2, d2);
+    int j = -1;
+    if constexpr (has_nearest_hint_v<Index>) {
+      if (hints) {
+        j = tree.nearest(R * cand.points[i] + t, max2, d2, (*hints)[i]);
+        if (j >= 0) (*hints)[i] = j;
+      } else {
+        j = tree.nearest(R * cand.points[i] + t, max2, d2);
+      }
+    } else {
+      j = tree.nearest(R * cand.points[i] + t, max2, d2);
+    }
     if (j < 0) continue;
     double w = 1.0;
     if (s.depth_weighted) {
@@ -223,8 +237,9 @@ RigidResult run_icp(const PointCloud& origin, const Index& tree, const PointClou
   const double final_m = s.max_correspondence_distance_m;
   double dist_m = std::max(final_m, s.initial_correspondence_distance_m);
   const double decay = std::clamp(s.correspondence_distance_decay, 0.0, 0.99);
+  std::vector<int> hints;  // each candidate point's last neighbour: the next search starts there
   for (; it < std::max(1, s.max_iterations) && !converged; ++it) {
-    const std::vector<IcpPair> pairs = icp_pairs(origin, tree, cand, T, s, dist_m);
+    const std::vector<IcpPair> pairs = icp_pairs(origin, tree, cand, T, s, dist_m, &hints);
     if (int(pairs.size()) < min_pairs) {
       r.iterations = it;
       r.inliers = int(pairs.size());
@@ -249,7 +264,7 @@ RigidResult run_icp(const PointCloud& origin, const Index& tree, const PointClou
   r.iterations = it;
   r.T_origin_candidate = T;
   // Final correspondences and residual at the result.
-  const std::vector<IcpPair> pairs = icp_pairs(origin, tree, cand, T, s, final_m);
+  const std::vector<IcpPair> pairs = icp_pairs(origin, tree, cand, T, s, final_m, &hints);
   r.inliers = int(pairs.size());
   r.inlier_indices.reserve(pairs.size());
   double sse = 0.0;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -69,6 +70,19 @@ class KnnResult {
   std::vector<std::pair<double, int>> heap_;  // sorted ascending, at most k
 };
 
+/// Whether a NeighbourIndex has the optional hinted lookup
+/// `int nearest(const Eigen::Vector3d& q, double max_d2, double& d2, int hint) const`: the same
+/// result as without the hint, found faster when the hint (an index, or -1) is at or near the
+/// answer (ICP's previous iteration's neighbour).
+template <class I, class = void>
+struct has_nearest_hint : std::false_type {};
+template <class I>
+struct has_nearest_hint<I, std::void_t<decltype(std::declval<const I&>().nearest(
+                               std::declval<const Eigen::Vector3d&>(), 1.0, std::declval<double&>(), 0))>>
+    : std::true_type {};
+template <class I>
+inline constexpr bool has_nearest_hint_v = has_nearest_hint<I>::value;
+
 }  // namespace detail
 
 /// A KD-tree over 3D points (median split on the widest axis, small leaves): nearest neighbour
@@ -92,6 +106,8 @@ class KdTree3 {
     nodes_.clear();
     nodes_.reserve(2 * pts.size() / std::size_t(leaf_size_) + 2);
     if (!pts.empty()) build_node(0, int(pts.size()));
+    leaf_points_.resize(pts.size());  // the leaves' points side by side: a leaf is one cache run
+    for (std::size_t i = 0; i < pts.size(); ++i) leaf_points_[i] = pts[std::size_t(idx_[i])];
   }
 
   std::size_t size() const noexcept { return idx_.size(); }
@@ -101,6 +117,20 @@ class KdTree3 {
   /// `dist2`), or -1 when there is none (`dist2` is then max_dist2).
   int nearest(const Eigen::Vector3d& q, double max_dist2, double& dist2) const {
     detail::NearestResult r(max_dist2);
+    if (!nodes_.empty()) search(0, q, r);
+    dist2 = r.dist2;
+    return r.index;
+  }
+
+  /// The same, starting from `hint` (a point index, or -1): where the hint is at or near the
+  /// nearest point (ICP's neighbour of the previous iteration) the search starts with a tight
+  /// bound and prunes most of the tree. The result does not depend on the hint.
+  int nearest(const Eigen::Vector3d& q, double max_dist2, double& dist2, int hint) const {
+    detail::NearestResult r(max_dist2);
+    if (hint >= 0 && std::size_t(hint) < idx_.size()) {
+      const double d2 = ((*pts_)[std::size_t(hint)] - q).squaredNorm();
+      if (d2 <= max_dist2) r.offer(d2, hint);
+    }
     if (!nodes_.empty()) search(0, q, r);
     dist2 = r.dist2;
     return r.index;
@@ -155,10 +185,7 @@ class KdTree3 {
   void search(int id, const Eigen::Vector3d& q, Result& r) const {
     const Node& n = nodes_[std::size_t(id)];
     if (n.axis < 0) {
-      for (int i = n.begin; i < n.end; ++i) {
-        const int j = idx_[std::size_t(i)];
-        r.offer(((*pts_)[std::size_t(j)] - q).squaredNorm(), j);
-      }
+      for (int i = n.begin; i < n.end; ++i) r.offer((leaf_points_[std::size_t(i)] - q).squaredNorm(), idx_[std::size_t(i)]);
       return;
     }
     const double diff = q(n.axis) - n.split;
@@ -169,6 +196,7 @@ class KdTree3 {
 
   const std::vector<Eigen::Vector3d>* pts_ = nullptr;
   std::vector<int> idx_;
+  std::vector<Eigen::Vector3d> leaf_points_;  // (*pts_)[idx_[i]]
   std::vector<Node> nodes_;
   int leaf_size_ = 8;
 };

@@ -64,17 +64,30 @@ struct CloudSettings {
 namespace detail {
 
 // Distinct sorted indices: a partial Fisher-Yates of 0..n-1 with rng() % k, so the sequence is
-// the same on every standard library.
+// the same on every standard library. The permutation is kept sparse (only the entries a swap
+// touched), so drawing k of n costs O(k), not O(n): clouds draw a few thousand of a frame's
+// 300k pixels.
 inline std::vector<std::size_t> sample_indices(std::size_t n, std::size_t k, std::uint64_t seed) {
-  std::vector<std::size_t> idx(n);
-  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-  if (k >= n) return idx;
+  std::vector<std::size_t> idx;
+  if (k >= n) {
+    idx.resize(n);
+    for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+    return idx;
+  }
+  std::unordered_map<std::size_t, std::size_t> moved;  // position -> value where not the identity
+  moved.reserve(2 * k);
+  auto at = [&moved](std::size_t i) {
+    const auto it = moved.find(i);
+    return it == moved.end() ? i : it->second;
+  };
+  idx.resize(k);
   std::mt19937_64 rng(seed);
   for (std::size_t i = 0; i < k; ++i) {
     const std::size_t j = i + std::size_t(rng() % std::uint64_t(n - i));
-    std::swap(idx[i], idx[j]);
+    const std::size_t vi = at(i), vj = at(j);
+    idx[i] = vj;
+    moved[j] = vi;  // position i is never read again
   }
-  idx.resize(k);
   std::sort(idx.begin(), idx.end());
   return idx;
 }
@@ -123,18 +136,20 @@ inline PointCloud cloud_from_depth(const Frame& f, const CloudSettings& s = {}) 
   const DepthView& d = f.depth;
   if (d.empty() || !f.intrinsics.valid()) return cloud;
   const int w = d.width(), h = d.height();
-  std::vector<std::size_t> valid;  // pixel ids v * w + u
-  valid.reserve(std::size_t(w) * std::size_t(h));
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const double z = d.at_m(u, v);
-      if (z >= s.min_depth_m && z <= s.max_depth_m) valid.push_back(std::size_t(v) * std::size_t(w) + std::size_t(u));
-    }
+  auto in_range = [&s](double z) { return z >= s.min_depth_m && z <= s.max_depth_m; };
   auto point_of = [&](std::size_t id) {
     const int u = int(id % std::size_t(w)), v = int(id / std::size_t(w));
     return f.intrinsics.back_project(u, v, d.at_m(u, v));
   };
+  // The candidates, in scan order: every valid pixel (kRandom: only counted here; the drawn
+  // ones are found by their rank below) or one per voxel (kVoxel).
+  std::vector<std::size_t> valid;  // pixel ids v * w + u; kVoxel only
+  std::size_t candidates = 0;
   if (s.sampling == CloudSampling::kVoxel && s.voxel_size_m > 0.0) {
+    valid.reserve(std::size_t(w) * std::size_t(h));
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u)
+        if (in_range(d.at_m(u, v))) valid.push_back(std::size_t(v) * std::size_t(w) + std::size_t(u));
     // One pixel per voxel: the one nearest the voxel centre.
     struct Cell {
       std::size_t id;
@@ -163,16 +178,29 @@ inline PointCloud cloud_from_depth(const Frame& f, const CloudSettings& s = {}) 
     for (std::int64_t key : order) picked.push_back(cells[key].id);
     std::sort(picked.begin(), picked.end());
     valid = std::move(picked);
+    candidates = valid.size();
+  } else {
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) candidates += in_range(d.at_m(u, v)) ? 1 : 0;
   }
   // Oversample a little when normals may drop points, then cut to the budget.
-  const std::size_t budget = s.max_points > 0 ? std::size_t(s.max_points) : valid.size();
-  const std::size_t draw = s.normals ? std::min(valid.size(), budget + budget / 4) : budget;
-  const std::vector<std::size_t> pick = detail::sample_indices(valid.size(), draw, s.seed);
+  const std::size_t budget = s.max_points > 0 ? std::size_t(s.max_points) : candidates;
+  const std::size_t draw = s.normals ? std::min(candidates, budget + budget / 4) : budget;
+  std::vector<std::size_t> pick = detail::sample_indices(candidates, draw, s.seed);  // sorted ranks
+  if (valid.empty()) {  // kRandom: the ranks to pixel ids, in one scan
+    std::size_t rank = 0, next = 0;
+    for (int v = 0; v < h && next < pick.size(); ++v)
+      for (int u = 0; u < w && next < pick.size(); ++u) {
+        if (!in_range(d.at_m(u, v))) continue;
+        if (rank++ == pick[next]) pick[next++] = std::size_t(v) * std::size_t(w) + std::size_t(u);
+      }
+  } else {
+    for (std::size_t& k : pick) k = valid[k];
+  }
   std::vector<std::size_t> kept;
   kept.reserve(pick.size());
   std::vector<Eigen::Vector3d> nrm;
-  for (std::size_t k : pick) {
-    const std::size_t id = valid[k];
+  for (std::size_t id : pick) {
     if (s.normals) {
       Eigen::Vector3d n;
       if (!detail::organised_normal(f, int(id % std::size_t(w)), int(id / std::size_t(w)), s, n)) continue;

@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include <ifs/pipeline/contracts.hpp>
+#include <ifs/registration/kdtree.hpp>
 #include <ifs/testing/setup.hpp>
 #include <ifs/testing/synthetic.hpp>
 
@@ -207,6 +208,37 @@ TYPED_TEST_P(NeighbourIndexConformance, EmptyOnePointAndRebuilt) {
   EXPECT_EQ(index.nearest(Eigen::Vector3d(5, 5, 5), 1.0, d2), -1);
 }
 
+// The optional hinted lookup (has_nearest_hint_v): the answer of the plain one whatever the
+// hint: none, out of range, the answer itself, a tied duplicate, another point, a far one.
+TYPED_TEST_P(NeighbourIndexConformance, AHintNeverChangesTheNearest) {
+  using Index = typename TestFixture::Policy;
+  if constexpr (ifs::detail::has_nearest_hint_v<Index>) {
+    for (int set = 0; set < 2; ++set) {
+      const auto [pts, queries] =
+          set == 0 ? ifs::testing::random_points_and_queries(2000, 300, 11) : ifs::testing::lattice_points_and_queries();
+      Index index;
+      ifs::testing::build_index(index, pts);
+      const int n = int(pts.size());
+      int checked = 0;
+      for (std::size_t q = 0; q < queries.size(); ++q)
+        for (double r2 : {std::numeric_limits<double>::infinity(), 0.0625, 0.01, 0.0}) {
+          double d_plain = 0.0;
+          const int plain = index.nearest(queries[q], r2, d_plain);
+          for (int hint : {-1, n, n + 7, plain, 17, 250, 431, int(q % std::size_t(n)), n - 1, 0}) {
+            double d_hint = -1.0;
+            const int hinted = index.nearest(queries[q], r2, d_hint, hint);
+            ASSERT_EQ(hinted, plain) << "query " << q << ", d2 " << r2 << ", hint " << hint;
+            ASSERT_EQ(d_hint, d_plain) << "query " << q << ", d2 " << r2 << ", hint " << hint;
+            ++checked;
+          }
+        }
+      EXPECT_GT(checked, 1000);
+    }
+  } else {
+    GTEST_SKIP() << "the index has no hinted nearest()";
+  }
+}
+
 REGISTER_TYPED_TEST_SUITE_P(NeighbourIndexConformance, AgreesWithExhaustiveSearchOnRandomPoints, TiesGoToTheLowerIndex,
-                            KnnGivesAtMostThePointsIndexed, EmptyOnePointAndRebuilt);
+                            KnnGivesAtMostThePointsIndexed, EmptyOnePointAndRebuilt, AHintNeverChangesTheNearest);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(NeighbourIndexConformance);
