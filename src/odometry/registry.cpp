@@ -30,8 +30,14 @@ EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
   Dense d;
   d.settings.cloud.max_points = c.dense_points;
   EstimatorParts parts;
-  parts.estimator = AnyRigidEstimator(DenseEstimator<Dense>(d, RansacSvdEstimator(c.ransac_settings()), mode));
+  DenseEstimator<Dense> e(d, RansacSvdEstimator(c.ransac_settings()), mode);
+  // The hybrid refines the registrations the pipeline keeps (keyframe steps, the back-end's
+  // edges), not every one the selector looks at; it needs clouds for those and for its dense
+  // fallbacks only.
+  e.defer_refinement = mode == DenseMode::kHybrid;
+  parts.estimator = AnyRigidEstimator(std::move(e));
   parts.make_cloud = [d](const Frame& f) { return std::make_shared<const PreparedCloud>(d.make_cloud(f)); };
+  parts.lazy_cloud = mode == DenseMode::kHybrid;
   return parts;
 }
 

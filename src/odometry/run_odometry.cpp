@@ -186,8 +186,8 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     graph.emplace(
         bs,
         [&p, direct](const FrameData& o, const FrameData& c) {
-          if (!direct) return p.register_features(o, c);
-          return p.estimator.estimate(direct->match(o, c), o, c);
+          if (!direct) return p.register_edge(o, c);
+          return p.estimator.complete(p.estimator.estimate(direct->match(o, c), o, c), o, c);
         },
         std::move(dense), std::move(opt));
   }

@@ -3,8 +3,10 @@
 // make_pipeline, the registries and run_odometry on the real 7-Scenes frames.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -131,6 +133,48 @@ TEST(RunOdometry, DefaultsEqualTheTypedPipelineOnRealFrames) {
     EXPECT_EQ(t[i].timestamp_s, odometry[i].timestamp_s);
     EXPECT_TRUE(t[i].T_world_camera.matrix() == odometry[i].T_world_camera.matrix()) << "keyframe " << i;
   }
+  EXPECT_EQ(typed.times().registrations, run.stages.registrations);
+}
+
+// `--estimator hybrid` refines only the registrations it keeps (DenseEstimator::defer_refinement):
+// the same keyframes and poses, bit for bit, as a typed hybrid that refines every registration
+// of every window, on real frames, with fewer refinements made.
+TEST(RunOdometry, TheDeferredHybridEqualsTheOneThatRefinesEveryRegistration) {
+  PipelineConfig c;
+  c.map = false;
+  c.estimator = "hybrid";
+  c.backend.loops = c.backend.rejoin = c.backend.optimize = false;  // the front-end alone
+  c.backend.local_edges = 0;
+  c.source.last = 89;
+  const std::string input = test::data("7scenes-seq").string();
+  auto src = open_input(input, c.source);
+  const OdometryRun run = run_odometry(*src, c);
+  ASSERT_GE(run.trajectory.size(), 3u);
+
+  GeneralizedIcp gicp;
+  gicp.settings.cloud.max_points = c.dense_points;
+  using Store = WindowFeatureStore<WithDenseCloud<FeatureExtractor, GeneralizedIcp>>;
+  DenseEstimator<GeneralizedIcp> every(gicp, RansacSvdEstimator(c.ransac_settings()), DenseMode::kHybrid);
+  ASSERT_FALSE(every.defer_refinement);
+  Pipeline<PushOnly, Store, BruteForceMatcher, IfsSelector, DenseEstimator<GeneralizedIcp>> typed(
+      {}, Store({FeatureExtractor{}, gicp, false}), {}, {}, every, c.pipeline_settings());
+  auto src2 = open_input(input, c.source);
+  Trajectory t;
+  std::vector<std::string> paths;
+  auto take = [&](const StepOutput& o) {
+    for (const auto& k : o.keyframes) {
+      t.push_back(k.frame.timestamp_s, k.T_world_camera);
+      if (!k.segment_start) paths.push_back(k.registration.method);
+    }
+  };
+  while (auto f = src2->next()) take(typed.push(std::move(*f)));
+  take(typed.finish());
+  ASSERT_EQ(t.size(), run.trajectory.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(t[i].timestamp_s, run.trajectory[i].timestamp_s);
+    EXPECT_TRUE(t[i].T_world_camera.matrix() == run.trajectory[i].T_world_camera.matrix()) << "keyframe " << i;
+  }
+  EXPECT_NE(std::find(paths.begin(), paths.end(), "ransac+icp"), paths.end()) << "no keyframe step was refined";
   EXPECT_EQ(typed.times().registrations, run.stages.registrations);
 }
 

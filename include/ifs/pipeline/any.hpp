@@ -168,6 +168,8 @@ class AnyRigidEstimator {
       else
         return e->estimate(c);
     };
+    if constexpr (traits::has_complete_v<E, FrameData>)
+      complete_ = [e](const RigidResult& r, const FrameData& o, const FrameData& k) { return e->complete(r, o, k); };
     if constexpr (traits::has_refine_v<E, FrameData>)
       refine_ = [e](const RigidResult& r, const FrameData& o, const FrameData& k) { return e->refine(r, o, k); };
     if constexpr (traits::has_estimate_dense_v<E, FrameData>)
@@ -176,6 +178,10 @@ class AnyRigidEstimator {
   RigidResult estimate(const Correspondences& c, const FrameData& origin, const FrameData& candidate) const {
     if (!estimate_) throw InvalidArgument("AnyRigidEstimator: empty (no estimator assigned)");
     return estimate_(c, origin, candidate);
+  }
+  /// The wrapped estimator's complete(), or `r` unchanged when it has none.
+  RigidResult complete(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
+    return complete_ ? complete_(r, origin, candidate) : r;
   }
   /// The wrapped estimator's refine(), or `r` unchanged when it has none.
   RigidResult refine(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
@@ -193,6 +199,7 @@ class AnyRigidEstimator {
 
  private:
   std::function<RigidResult(const Correspondences&, const FrameData&, const FrameData&)> estimate_;
+  std::function<RigidResult(const RigidResult&, const FrameData&, const FrameData&)> complete_;
   std::function<RigidResult(const RigidResult&, const FrameData&, const FrameData&)> refine_;
   std::function<RigidResult(const FrameData&, const FrameData&, const Pose&)> dense_;
 };

@@ -211,6 +211,10 @@ inline constexpr bool has_frame_estimate_v = detected_exact_v<RigidResult, estim
 template <class E, class F = FrameFeatures>
 inline constexpr bool is_rigid_estimator_v = has_estimate_v<E> || has_frame_estimate_v<E, F>;
 // Optional hooks:
+//   RigidResult complete(const RigidResult& r, const F& origin, const F& candidate) const;
+//            the work estimate() deferred (it may return a cheaper result that is enough for
+//            the selector: validity and inlier count), done for every registration kept (keyframe
+//            steps, the back-end's edges): what estimate() would have returned without deferral
 //   RigidResult refine(const RigidResult& r, const F& origin, const F& candidate) const;
 //            the chosen keyframe step only (once per keyframe, not per window frame): a
 //            costlier estimate started from r (dense alignment), or r itself
@@ -222,10 +226,15 @@ template <class E, class F>
 using refine_t = decltype(std::declval<const E&>().refine(std::declval<const RigidResult&>(), std::declval<const F&>(),
                                                           std::declval<const F&>()));
 template <class E, class F>
+using complete_t = decltype(std::declval<const E&>().complete(std::declval<const RigidResult&>(), std::declval<const F&>(),
+                                                              std::declval<const F&>()));
+template <class E, class F>
 using estimate_dense_t = decltype(std::declval<const E&>().estimate_dense(std::declval<const F&>(), std::declval<const F&>(),
                                                                           std::declval<const Pose&>()));
 template <class E, class F = FrameFeatures>
 inline constexpr bool has_refine_v = detected_exact_v<RigidResult, refine_t, E, F>;
+template <class E, class F = FrameFeatures>
+inline constexpr bool has_complete_v = detected_exact_v<RigidResult, complete_t, E, F>;
 template <class E, class F = FrameFeatures>
 inline constexpr bool has_estimate_dense_v = detected_exact_v<RigidResult, estimate_dense_t, E, F>;
 //   bool dense_available() const;   run-time wrappers: whether estimate_dense() is real

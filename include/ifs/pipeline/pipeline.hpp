@@ -137,6 +137,11 @@ class Pipeline {
   RigidResult register_features(const Features& origin, const Features& candidate) {
     return register_timed(origin, candidate, nullptr, nullptr);
   }
+  /// The same, completed where the estimator deferred work (its complete(), where it has one):
+  /// for registrations kept as edges (the back-end's).
+  RigidResult register_edge(const Features& origin, const Features& candidate) {
+    return completed(register_features(origin, candidate), origin, candidate);
+  }
 
   const StageTimes& times() const noexcept { return times_; }
   int segments() const noexcept { return segment_ + 1; }
@@ -315,6 +320,11 @@ class Pipeline {
     return r;
   }
 
+  RigidResult completed(RigidResult r, const Features& origin, const Features& candidate) const {
+    if constexpr (traits::has_complete_v<Estimator, Features>) r = estimator.complete(r, origin, candidate);
+    return r;
+  }
+
   // PipelineSettings::max_rotation_rate_dps: a valid result turning faster than the bound over
   // the time between its frames becomes invalid.
   void check_rotation_rate(RigidResult& r, const Features& origin, const Features& candidate) const {
@@ -357,9 +367,11 @@ class Pipeline {
     for (std::size_t i = 0; i < p; ++i) release_entry(buffer_[i], out, false);
     Entry chosen = std::move(buffer_[p]);
     buffer_.erase(buffer_.begin(), buffer_.begin() + std::ptrdiff_t(p) + 1);
-    if constexpr (traits::has_refine_v<Estimator, Features>) {
+    {
       const auto t0 = Clock::now();
-      chosen.last_result = estimator.refine(chosen.last_result, *ref.features, *chosen.features);
+      chosen.last_result = completed(std::move(chosen.last_result), *ref.features, *chosen.features);
+      if constexpr (traits::has_refine_v<Estimator, Features>)
+        chosen.last_result = estimator.refine(chosen.last_result, *ref.features, *chosen.features);
       times_.ransac_s += seconds_since(t0);
     }
     chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;

@@ -109,6 +109,13 @@ class DenseEstimator {
   RansacSvdEstimator visual;
   DenseMode mode = DenseMode::kHybrid;
   RefineGate gate;
+  /// kHybrid: estimate() leaves a valid RANSAC result unrefined (method "ransac") and
+  /// complete() refines it. A Pipeline completes the registrations it keeps (keyframe steps,
+  /// the back-end's edges), so the trajectory is the hybrid's while the window's other
+  /// registrations, which the selector needs only for their validity and (visual) inlier
+  /// counts, cost RANSAC alone. Off: every estimate() is refined (for callers that do not call
+  /// complete()).
+  bool defer_refinement = false;
 
   DenseEstimator() = default;
   DenseEstimator(Dense d, RansacSvdEstimator v, DenseMode m) : dense(std::move(d)), visual(std::move(v)), mode(m) {}
@@ -119,17 +126,8 @@ class DenseEstimator {
     const PreparedCloud* k = candidate.prepared_cloud();
     if (mode == DenseMode::kHybrid) {
       RigidResult v = visual.estimate(c);
-      if (v.valid && o && k) {
-        RigidResult refined = dense.register_prepared(*o, k->cloud(), v.T_origin_candidate);
-        if (refined.valid) {
-          refined.method = "ransac+icp";
-          refined.inliers = v.inliers;  // the selector's histogram stays the visual inlier count
-          refined.correspondences = v.correspondences;
-          return refined;
-        }
-        v.method = "ransac";
-        return v;
-      }
+      if (v.valid && defer_refinement) return v;  // complete() finishes it where it is kept
+      if (v.valid && o && k) return refined_visual(v, *o, *k);
       if (v.valid || !o || !k) return v;
     }
     RigidResult d = o && k ? dense.register_prepared(*o, k->cloud(), Pose::Identity()) : RigidResult{};
@@ -143,6 +141,15 @@ class DenseEstimator {
   /// within `gate` of it (method "ransac+icp"; inliers stay RANSAC's; directions the geometry
   /// does not observe keep RANSAC's motion when the dense settings allow degenerate ones);
   /// otherwise, and in the other modes, `r` unchanged.
+  /// kHybrid with defer_refinement: estimate()'s valid RANSAC result refined by ICP, what
+  /// estimate() gives without deferral; otherwise `r` unchanged.
+  RigidResult complete(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
+    if (mode != DenseMode::kHybrid || !defer_refinement || !r.valid || std::string_view(r.method) != "ransac") return r;
+    const PreparedCloud* o = origin.prepared_cloud();
+    const PreparedCloud* k = o ? candidate.prepared_cloud() : nullptr;
+    return o && k ? refined_visual(r, *o, *k) : r;
+  }
+
   RigidResult refine(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
     if (mode != DenseMode::kFeaturesFirst || !r.valid) return r;
     if (r.inliers >= gate.refine_below_inliers) return r;  // well conditioned: the features' own
@@ -174,6 +181,23 @@ class DenseEstimator {
     RigidResult d = dense.register_prepared(*o, k->cloud(), initial);
     d.method = d.degenerate_dof > 0 ? "icp+prediction" : "icp";
     return d;
+  }
+
+ private:
+  // The hybrid's refinement of a valid RANSAC result: ICP from it ("ransac+icp", the inlier
+  // count staying the visual one for the selector's histogram), or RANSAC's result ("ransac")
+  // when ICP's is invalid.
+  RigidResult refined_visual(const RigidResult& v, const PreparedCloud& o, const PreparedCloud& k) const {
+    RigidResult refined = dense.register_prepared(o, k.cloud(), v.T_origin_candidate);
+    if (refined.valid) {
+      refined.method = "ransac+icp";
+      refined.inliers = v.inliers;
+      refined.correspondences = v.correspondences;
+      return refined;
+    }
+    RigidResult out = v;
+    out.method = "ransac";
+    return out;
   }
 };
 

@@ -86,10 +86,13 @@ F estimator_features(const E& e, const Frame& view, const FrameFeatures& base) {
 /// e's estimate the way the pipeline asks for it (over the frames when it can).
 template <class E, class F>
 RigidResult estimate_as_pipeline(const E& e, const Correspondences& c, const F& origin, const F& candidate) {
+  RigidResult r;
   if constexpr (traits::has_frame_estimate_v<E, F>)
-    return e.estimate(c, origin, candidate);
+    r = e.estimate(c, origin, candidate);
   else
-    return e.estimate(c);
+    r = e.estimate(c);
+  if constexpr (traits::has_complete_v<E, F>) r = e.complete(r, origin, candidate);  // a registration the pipeline keeps
+  return r;
 }
 
 /// Two views of the synthetic room under a known motion, with their exact correspondences.

@@ -2,6 +2,7 @@
 // Copyright (c) 2026 The ifs authors
 // The built-in RigidEstimators enrolled in RigidEstimatorConformance (ifs/testing/rigid_estimator.hpp).
 #include <memory>
+#include <string>
 
 #include <ifs/pipeline/any.hpp>
 #include <ifs/registration/dense.hpp>
@@ -23,6 +24,17 @@ struct DenseIn {
   }
 };
 template <class Dense> using Hybrid = DenseIn<Dense, ifs::DenseMode::kHybrid>;
+/// The hybrid as `ifs run` has it: refinement deferred to complete().
+template <class Dense>
+struct DeferredHybrid {
+  using policy_type = ifs::DenseEstimator<Dense>;
+  static policy_type make() {
+    policy_type e;
+    e.mode = ifs::DenseMode::kHybrid;
+    e.defer_refinement = true;
+    return e;
+  }
+};
 template <class Dense> using DenseOnly = DenseIn<Dense, ifs::DenseMode::kDenseOnly>;
 
 struct AnyRansac {
@@ -45,10 +57,42 @@ struct AnyHybridGicp {
 
 INSTANTIATE_TYPED_TEST_SUITE_P(Ransac, RigidEstimatorConformance, ::testing::Types<ifs::RansacSvdEstimator>);
 using DenseHybridRigidEstimatorTypes = ::testing::Types<Hybrid<ifs::IcpPointToPoint>, Hybrid<ifs::IcpPointToPlane>,
-                                                Hybrid<ifs::GeneralizedIcp>>;
+                                                Hybrid<ifs::GeneralizedIcp>, DeferredHybrid<ifs::GeneralizedIcp>>;
 INSTANTIATE_TYPED_TEST_SUITE_P(DenseHybrid, RigidEstimatorConformance, DenseHybridRigidEstimatorTypes);
 using DenseOnlyRigidEstimatorTypes = ::testing::Types<DenseOnly<ifs::IcpPointToPoint>, DenseOnly<ifs::IcpPointToPlane>,
                                                 DenseOnly<ifs::GeneralizedIcp>>;
 INSTANTIATE_TYPED_TEST_SUITE_P(DenseOnly, RigidEstimatorConformance, DenseOnlyRigidEstimatorTypes);
 using AnyRigidEstimatorTypes = ::testing::Types<AnyRansac, AnyHybridGicp>;
 INSTANTIATE_TYPED_TEST_SUITE_P(Any, RigidEstimatorConformance, AnyRigidEstimatorTypes);
+
+namespace {
+
+// Deferring the hybrid's refinement changes what estimate() returns (RANSAC's result, enough for
+// the selector), never what a kept registration is: complete(estimate()) with deferral is
+// estimate() without it, bit for bit, and the deferred estimate() keeps the visual inlier count.
+TEST(DeferredHybrid, CompletedIsTheUndeferredResult) {
+  using Gicp = DeferredHybrid<ifs::GeneralizedIcp>;
+  const auto deferred = Gicp::make();
+  auto plain = deferred;
+  plain.defer_refinement = false;
+  int refined = 0;
+  for (const ifs::Pose& T : ifs::testing::motions_for<Gicp>()) {
+    const auto c = ifs::testing::estimator_case<Gicp>(deferred, T);
+    const ifs::RigidResult cheap = deferred.estimate(c.correspondences, c.origin, c.candidate);
+    const ifs::RigidResult full = plain.estimate(c.correspondences, c.origin, c.candidate);
+    const ifs::RigidResult completed = deferred.complete(cheap, c.origin, c.candidate);
+    ASSERT_TRUE(cheap.valid);
+    EXPECT_STREQ(cheap.method, "ransac");
+    EXPECT_EQ(cheap.inliers, full.inliers) << "the selector sees the same inlier count";
+    EXPECT_EQ(completed.valid, full.valid);
+    EXPECT_STREQ(completed.method, full.method);
+    EXPECT_EQ(completed.inliers, full.inliers);
+    EXPECT_EQ(completed.T_origin_candidate.matrix(), full.T_origin_candidate.matrix());
+    refined += std::string(full.method) == "ransac+icp";
+    // Completing what is complete changes nothing; the undeferred estimator's complete() is a no-op.
+    EXPECT_EQ(plain.complete(full, c.origin, c.candidate).T_origin_candidate.matrix(), full.T_origin_candidate.matrix());
+  }
+  EXPECT_GT(refined, 0) << "no motion exercised the refinement";
+}
+
+}  // namespace
