@@ -48,6 +48,8 @@ ifs_add_bench_program(orb ifs::opencv ifs::sim nlohmann_json::nlohmann_json ${Op
 if(TARGET opencv_rgbd)
   find_package(nlohmann_json 3 REQUIRED)
   ifs_add_bench_program(registration ifs::opencv nlohmann_json::nlohmann_json ${OpenCV_LIBS} opencv_rgbd)
+  # ifs end to end against OpenCV's rgbd odometry on the same stream.
+  ifs_add_bench_program(peers ifs::odometry ifs::opencv nlohmann_json::nlohmann_json ${OpenCV_LIBS} opencv_rgbd)
   enable_language(C)
   find_package(PCL 1.13 QUIET COMPONENTS common registration kdtree filters)
   if(PCL_FOUND)
