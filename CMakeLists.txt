@@ -155,6 +155,7 @@ endif()
 if(IFS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(fuzz)  # the corpus replays (ctest fuzz_replay.*); the libFuzzer binaries with IFS_FUZZ
 endif()
 
 if(IFS_INSTALL)

@@ -5,7 +5,8 @@ cd "$(dirname "$0")/.."
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 PKGS="build-essential cmake pkg-config libeigen3-dev libopencv-dev libflann-dev libnanoflann-dev libopenni2-dev
-      libgtest-dev libcli11-dev nlohmann-json3-dev libceres-dev chromium python3 libdeflate-dev libturbojpeg0-dev libspng-dev"
+      libgtest-dev libcli11-dev nlohmann-json3-dev libceres-dev chromium python3 libdeflate-dev libturbojpeg0-dev libspng-dev
+      clang-14 libfuzzer-14-dev"
 missing=""
 for p in $PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
 if [ -n "$missing" ]; then

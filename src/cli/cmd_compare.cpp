@@ -2,10 +2,12 @@
 // Copyright (c) 2026 The ifs authors
 // `ifs compare INPUT... --out DIR`: the same recorded input for every method, each run in a
 // process of its own; accuracy, robustness, time, CPU load and memory in tables and a report.
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,7 +32,9 @@
 #include <ifs/eval/metrics.hpp>
 #include <ifs/io/run_record.hpp>
 
+#include "checks.hpp"
 #include "commands.hpp"
+#include "compare_plan.hpp"
 #include "model_report.hpp"
 #include "source_options.hpp"
 #include "subprocess.hpp"
@@ -41,11 +46,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-struct Method {
-  std::string name;
-  std::vector<std::string> args;  ///< options of `ifs run`
-};
 
 struct CompareArgs {
   std::vector<std::string> inputs;
@@ -99,11 +99,19 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-std::string last_line(const std::string& text) {
-  std::string t = text;
-  while (!t.empty() && (t.back() == '\n' || t.back() == '\r')) t.pop_back();
-  const auto p = t.rfind('\n');
-  return p == std::string::npos ? t : t.substr(p + 1);
+// Why a child failed, from its stderr: its last "ifs: error: " line (the prefix dropped; the
+// parser's "Run with --help" hint after it is not the reason), else its last line.
+std::string failure_reason(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, last, error;
+  const std::string prefix = "ifs: error: ";
+  while (std::getline(in, line)) {
+    while (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    last = line;
+    if (line.rfind(prefix, 0) == 0) error = line.substr(prefix.size());
+  }
+  return error.empty() ? last : error;
 }
 
 // The source options as `ifs run` arguments, so every method reads identical frames.
@@ -134,33 +142,6 @@ std::vector<std::string> source_args(const SourceOptions& o) {
   return a;
 }
 
-std::vector<Method> read_plan(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open plan file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.contains("methods") || !j["methods"].is_array() || j["methods"].empty())
-    throw InputError(path, "expected {\"methods\": [{\"name\": ..., \"args\": [...]}, ...]}");
-  std::vector<Method> m;
-  for (const auto& e : j["methods"]) {
-    if (!e.is_object() || !e.contains("name") || !e["name"].is_string())
-      throw InputError(path, "every method needs a \"name\" string");
-    Method x{e["name"].get<std::string>(), {}};
-    if (e.contains("args")) {
-      if (!e["args"].is_array()) throw InputError(path, "method '" + x.name + "': \"args\" must be a list of strings");
-      for (const auto& a : e["args"]) {
-        if (!a.is_string()) throw InputError(path, "method '" + x.name + "': \"args\" must be a list of strings");
-        x.args.push_back(a.get<std::string>());
-      }
-    }
-    m.push_back(std::move(x));
-  }
-  return m;
-}
 
 std::vector<Method> methods_of(const CompareArgs& a) {
   if (!a.plan.empty()) return read_plan(a.plan);
@@ -201,7 +182,7 @@ void take_child(RunRow& row, const ChildResult& c, std::chrono::steady_clock::ti
   row.peak_rss_mb = double(ru.ru_maxrss) / 1024.0;
   row.ok = c.succeeded();
   if (!row.ok) {
-    row.error = last_line(slurp(err));
+    row.error = failure_reason(slurp(err));
     if (row.error.empty())
       row.error = WIFSIGNALED(c.status) ? "killed by signal " + std::to_string(WTERMSIG(c.status)) : "failed";
   }
@@ -215,19 +196,37 @@ void run_children(std::vector<RunRow>& rows, const std::vector<std::vector<std::
   using Clock = std::chrono::steady_clock;
   std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
   std::size_t next = 0;
-  while (next < rows.size() || !running.empty()) {
-    while (next < rows.size() && running.size() < std::max(1u, jobs)) {
-      const RunRow& r = rows[next];
-      const pid_t pid = spawn_self(args[next], (r.dir / "run.out").string(), (r.dir / "run.err").string());
-      running.emplace(pid, std::make_pair(next++, Clock::now()));
+  const InterruptGuard guard;  // SIGINT / SIGTERM: the children are stopped, not orphaned
+  try {
+    while (next < rows.size() || !running.empty()) {
+      while (next < rows.size() && running.size() < std::max(1u, jobs)) {
+        const RunRow& r = rows[next];
+        const pid_t pid = spawn_self(args[next], (r.dir / "run.out").string(), (r.dir / "run.err").string());
+        running.emplace(pid, std::make_pair(next++, Clock::now()));
+      }
+      pid_t which = -1;
+      const ChildResult c = wait_child(-1, &which);
+      const auto it = running.find(which);
+      if (it == running.end()) continue;  // (not one of ours)
+      take_child(rows[it->second.first], c, it->second.second);
+      running.erase(it);
+      done();
     }
-    pid_t which = -1;
-    const ChildResult c = wait_child(-1, &which);
-    const auto it = running.find(which);
-    if (it == running.end()) continue;  // (not one of ours)
-    take_child(rows[it->second.first], c, it->second.second);
-    running.erase(it);
-    done();
+  } catch (const Interrupted& i) {
+    // Pass the signal on to the runs still going, wait for them, and say what was stopped.
+    std::string stopped;
+    for (const auto& [pid, row] : running) {
+      ::kill(pid, i.signal);
+      stopped += (stopped.empty() ? "" : ", ") + rows[row.first].input_name + " / " + rows[row.first].method;
+    }
+    for (const auto& [pid, row] : running) {
+      int status = 0;
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + ": " + std::to_string(running.size()) +
+                                            " run(s) stopped (" + stopped + "), " + std::to_string(rows.size() - next) +
+                                            " not started; the tables were not written");
   }
 }
 
@@ -490,7 +489,8 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
   h << model_images_script() << "</body></html>\n";
   std::ofstream out(path);
   out << h.str();
-  if (!out) throw InputError(path.string(), "write failed");
+  out.flush();
+  if (!out) throw OutputError(path.string(), "write failed");
 }
 
 // The frames the run read (its frames.csv): frame index -> timestamp; the coverages are shares
@@ -531,13 +531,69 @@ std::optional<double> consistent_coverage_of(const RunRecord& rec, const std::ma
   return consistent_coverage(gt, {t_of.begin()->second, t_of.rbegin()->second}, rec.trajectory, segment_of);
 }
 
+// A label per input, unique among them: the folder's name, with as many parent folders as it
+// takes to tell inputs of the same name apart (7-Scenes' chess/seq-01 and fire/seq-01), and
+// " (2)", " (3)" for an input given twice.
+std::vector<std::string> input_labels(const std::vector<std::string>& inputs) {
+  std::vector<std::vector<std::string>> parts;  // path components, last first
+  for (const auto& in : inputs) {
+    std::vector<std::string> p;
+    for (const auto& c : fs::path(in).lexically_normal()) {
+      const std::string s = c.string();
+      if (!s.empty() && s != "/" && s != ".") p.push_back(s);
+    }
+    std::reverse(p.begin(), p.end());
+    if (p.empty()) p.push_back(in);
+    parts.push_back(std::move(p));
+  }
+  std::vector<std::size_t> depth(inputs.size(), 1);
+  auto label = [&](std::size_t i) {
+    std::string s;
+    for (std::size_t k = std::min(depth[i], parts[i].size()); k-- > 0;) s += (s.empty() ? "" : "/") + parts[i][k];
+    return s;
+  };
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+      for (std::size_t j = i + 1; j < inputs.size(); ++j)
+        if (label(i) == label(j))
+          for (std::size_t k : {i, j})
+            if (depth[k] < parts[k].size()) ++depth[k], grew = true;
+  }
+  std::vector<std::string> out;
+  std::map<std::string, int> seen;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const std::string l = label(i);
+    const int n = ++seen[l];
+    out.push_back(n == 1 ? l : l + " (" + std::to_string(n) + ")");
+  }
+  return out;
+}
+
 void run_compare(const CompareArgs& a) {
   if (a.inputs.empty()) throw InvalidArgument("ifs compare needs at least one INPUT");
   const std::vector<Method> methods = methods_of(a);
+  // Every method's `ifs run` arguments checked before anything runs: a typo in --selectors,
+  // --features, --run-option or the plan is a usage error, not a table of failed runs.
+  {
+    std::set<std::string> names;
+    for (const auto& m : methods) {
+      if (!names.insert(m.name).second) throw InvalidArgument("method '" + m.name + "' is named twice");
+      std::vector<std::string> args = {a.inputs.front(), "--out", a.out_dir};
+      for (const auto& x : source_args(a.source)) args.push_back(x);
+      for (const auto& x : a.run_options) args.push_back(x);
+      for (const auto& x : m.args) args.push_back(x);
+      try {
+        check_run_arguments(args);
+      } catch (const InvalidArgument& e) {
+        throw InvalidArgument("method '" + m.name + "': " + e.what());
+      }
+    }
+  }
   const fs::path dir(a.out_dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError(a.out_dir, "cannot create output folder");
+  if (ec || !fs::is_directory(dir)) throw OutputError(a.out_dir, "cannot create output folder");
 
   std::map<std::string, std::optional<Trajectory>> gts;
   for (const auto& in : a.inputs) {
@@ -547,10 +603,10 @@ void run_compare(const CompareArgs& a) {
 
   std::vector<RunRow> rows;
   std::vector<std::vector<std::string>> child_args;
-  for (const auto& in : a.inputs) {
-    const std::string in_name = fs::path(in).lexically_normal().filename().string().empty()
-                                    ? fs::path(in).lexically_normal().parent_path().filename().string()
-                                    : fs::path(in).lexically_normal().filename().string();
+  const std::vector<std::string> labels = input_labels(a.inputs);
+  for (std::size_t i = 0; i < a.inputs.size(); ++i) {
+    const std::string& in = a.inputs[i];
+    const std::string& in_name = labels[i];
     for (const auto& m : methods) {
       RunRow r;
       r.input = in;
@@ -612,7 +668,7 @@ void run_compare(const CompareArgs& a) {
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const double load = r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN;
-    json j = {{"input", r.input},   {"method", r.method},           {"ok", r.ok},
+    json j = {{"input", r.input},   {"input_name", r.input_name},   {"method", r.method},           {"ok", r.ok},
               {"error", r.error},   {"wall_s", r.wall_s},           {"cpu_s", r.cpu_s},
               {"cpu_load_pct", load}, {"peak_rss_mb", r.peak_rss_mb}, {"run_dir", r.dir.string()}};
     j["ate_rmse_m"] = r.rec && r.rec->ate ? json(r.rec->ate->rmse_m) : json(nullptr);
@@ -660,11 +716,22 @@ void run_compare(const CompareArgs& a) {
   if (a.jobs > 1)
     md << "\nThe runs ran " << a.jobs << " at a time (-j " << a.jobs
        << "), each in its own process: their wall times share the cores, so compare their CPU times.\n";
-  std::ofstream(dir / "results.json") << all.dump(2) << '\n';
+  {
+    std::ofstream js(dir / "results.json");
+    js << all.dump(2) << '\n';
+    js.flush();
+    if (!js) throw OutputError((dir / "results.json").string(), "write failed");
+  }
+  for (auto* s : {&csv, &md}) s->flush();
+  if (!csv) throw OutputError((dir / "results.csv").string(), "write failed");
+  if (!md) throw OutputError((dir / "results.md").string(), "write failed");
   write_report(a, rows, gts, dir / "report.html");
   std::size_t failed = 0;
   for (const auto& r : rows) failed += !r.ok;
   std::printf("%zu runs (%zu failed); wrote %s\n", rows.size(), failed, (dir / "report.html").string().c_str());
+  if (failed > 0)
+    throw CommandFailed(3, std::to_string(failed) + " of " + std::to_string(rows.size()) +
+                               " runs failed (the tables say why: " + (dir / "results.md").string() + ")");
 }
 
 }  // namespace
@@ -672,13 +739,15 @@ void run_compare(const CompareArgs& a) {
 void add_compare_command(CLI::App& app) {
   auto a = std::make_shared<CompareArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "compare", "Run a matrix of methods on identical frames; tables (md, csv, json) and an HTML report");
+      "compare",
+      "Run a matrix of methods on identical frames; tables (md, csv, json) and an HTML report. Every method's "
+      "arguments are checked first (exit 2); exit 3 when a run failed (the tables say why)");
   cmd->add_option("INPUT", a->inputs, "Data-set folders or .oni files")->required();
   cmd->add_option("--out", a->out_dir, "Output folder (results.md/.csv/.json, report.html, runs/)")->required();
   cmd->add_option("-j,--jobs", a->jobs,
                   "Runs at once, each in its own process (wall times then share the cores: compare CPU times)")
       ->capture_default_str()
-      ->check(CLI::Range(1u, 64u));
+      ->check(whole(1, 64));
   cmd->add_option("--plan", a->plan, "JSON plan: {\"methods\": [{\"name\": ..., \"args\": [ifs run options]}]}");
   cmd->add_option("--selectors", a->selectors, "Selectors to run (without --plan)")->delimiter(',')->capture_default_str();
   cmd->add_option("--features", a->features, "Feature types to run (without --plan)")->delimiter(',')->capture_default_str();

@@ -13,6 +13,7 @@
 #include <ifs/openni2/oni.hpp>
 #endif
 
+#include "checks.hpp"
 #include "commands.hpp"
 #include "source_options.hpp"
 
@@ -74,7 +75,7 @@ void add_convert_command(CLI::App& app) {
   cmd->add_option("INPUT", args->input, "Data-set folder or .oni file")->required();
   cmd->add_option("OUTPUT", args->output, "The .oni file to write")->required();
   cmd->add_option("--jpeg-quality", args->jpeg_quality, "JPEG quality of the color stream (0: uncompressed RGB)")
-      ->check(CLI::Range(0, 100));
+      ->check(whole(0, 100));
   cmd->add_flag("--raw-depth", args->raw_depth, "Store depth uncompressed instead of OpenNI's 16zT codec");
   add_source_options(*cmd, args->source);
   cmd->callback([args] { run_convert(*args); });
@@ -84,7 +85,7 @@ void add_record_command(CLI::App& app) {
   auto args = std::make_shared<RecordArgs>();
   CLI::App* cmd = app.add_subcommand("record", "Record a live OpenNI2 device (Kinect) to an .oni file");
   cmd->add_option("OUTPUT", args->output, "The .oni file to write")->required();
-  cmd->add_option("--frames", args->frames, "Frames to record (0: until interrupted)");
+  cmd->add_option("--frames", args->frames, "Frames to record (0: until interrupted)")->check(whole());
   cmd->callback([args] { run_record(*args); });
 }
 

@@ -14,6 +14,7 @@
 
 #include <ifs/core/error.hpp>
 
+#include "checks.hpp"
 #include "commands.hpp"
 #include "subprocess.hpp"
 
@@ -94,7 +95,7 @@ void add_demo_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--length", a->length_m, "Hallway length walked [m] (the paper: 44)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   cmd->add_option("--selectors", a->selectors, "Selectors to compare")->delimiter(',')->capture_default_str();
   cmd->callback([a] { run_demo(*a); });

@@ -32,6 +32,7 @@
 #include <ifs/io/line_reader.hpp>
 #include <ifs/io/tum_io.hpp>
 
+#include "checks.hpp"
 #include "commands.hpp"
 #include "svg_plot.hpp"
 #include "trajectory_input.hpp"
@@ -177,7 +178,7 @@ Figure eval_figure(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eig
 
 void write_svg(const std::string& path, const Figure& f) {
   std::ofstream out(path);
-  if (!out) throw InputError(path, "cannot open for writing");
+  if (!out) throw OutputError(path, "cannot open for writing");
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.width << "\" height=\"" << f.height
       << "\" viewBox=\"0 0 " << f.width << ' ' << f.height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
@@ -192,7 +193,8 @@ void write_svg(const std::string& path, const Figure& f) {
     out << "<text x=\"" << t.x << "\" y=\"" << t.y << "\" font-family=\"sans-serif\" font-size=\"" << t.size << "\">"
         << html_escape(t.s) << "</text>\n";
   out << "</svg>\n";
-  if (!out) throw InputError(path, "write failed");
+  out.flush();
+  if (!out) throw OutputError(path, "write failed");
 }
 
 void write_png(const std::string& path, const Figure& f) {
@@ -220,7 +222,7 @@ void write_png(const std::string& path, const Figure& f) {
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) throw InputError(path, "cannot write the PNG");
+  if (!ok) throw OutputError(path, "cannot write the PNG");
 }
 
 /// --plot FILE.svg or FILE.png.
@@ -429,9 +431,10 @@ void run_mesh_eval(const MeshEvalArgs& a) {
     return;
   }
   std::ofstream out(a.json);
-  if (!out) throw InputError(a.json, "cannot open for writing");
+  if (!out) throw OutputError(a.json, "cannot open for writing");
   out << j.dump(2) << '\n';
-  if (!out) throw InputError(a.json, "write failed");
+  out.flush();
+  if (!out) throw OutputError(a.json, "write failed");
 }
 
 void add_common(CLI::App& cmd, CommonArgs& a, const std::string& first, const std::string& first_help,
@@ -443,11 +446,13 @@ void add_common(CLI::App& cmd, CommonArgs& a, const std::string& first, const st
                    "Timestamp association: 'tum' (associate.py: pairs below --max-diff, greedy one-to-one by "
                    "difference) or 'nearest' (evo: each stamp of the shorter trajectory to the nearest of the other)")
         ->capture_default_str();
-    cmd.add_option("--max-diff", a.max_diff_s, "Association window [s] (default 0.02 for tum, 0.01 for nearest)");
+    cmd.add_option("--max-diff", a.max_diff_s, "Association window [s] (default 0.02 for tum, 0.01 for nearest)")
+        ->check(non_negative(3600.0));
     cmd.add_option("--offset", a.offset_s, "Time offset added to the estimate's stamps [s]")->capture_default_str();
   }
   cmd.add_option("--fps", a.fps, "Frame rate for index-based timestamps (7-Scenes folder, .log, waypoints)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(0.001, 10000.0));
   cmd.add_flag("--scale", a.scale, "Sim(3) alignment (Umeyama with scale)");
   cmd.add_flag("--no-align", a.no_align, "No alignment");
   cmd.add_flag("--align-origin", a.align_origin, "Align the first associated poses");
@@ -471,7 +476,7 @@ void add_eval_command(CLI::App& app) {
   auto rpe = std::make_shared<RpeArgs>();
   c = eval->add_subcommand("rpe", "Relative pose error, E = (Q_i^-1 Q_j)^-1 (P_i^-1 P_j)");
   add_common(*c, *rpe, "GT", gt_help, true);
-  c->add_option("--delta", rpe->delta, "Pair distance, in --unit")->capture_default_str();
+  c->add_option("--delta", rpe->delta, "Pair distance, in --unit")->capture_default_str()->check(positive());
   c->add_option("--unit", rpe->unit, "Unit of --delta: frames, s (TUM evaluate_rpe), m (ground-truth path), deg")
       ->capture_default_str();
   c->callback([rpe] { run_rpe(*rpe); });

@@ -98,6 +98,8 @@ void run_info(const InfoArgs& a) {
     j["edge_agreement_unregistered"] = reg->agreement_unregistered;
   }
 
+  j["notes"] = src->notes();
+
   if (a.json) {
     std::cout << j.dump(2) << '\n';
     return;
@@ -123,6 +125,7 @@ void run_info(const InfoArgs& a) {
     std::printf("ground truth: yes (%zu poses, path %.2f m)\n", gt->size(), gt->path_length_m());
   else
     std::printf("ground truth: no\n");
+  for (const std::string& n : src->notes()) std::printf("note:         %s\n", n.c_str());
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include <ifs/mapping/tsdf.hpp>
 #include <ifs/odometry/odometry.hpp>
 
+#include "checks.hpp"
 #include "commands.hpp"
 #include "source_options.hpp"
 #include "trajectory_input.hpp"
@@ -162,19 +163,19 @@ void add_mesh_command(CLI::App& app) {
                   "Fuse only the frames whose stamps are in this TUM file (e.g. a run's trajectory.tum: its keyframes)");
   cmd->add_option("--every", a->every, "Fuse every K-th of the frames that have a pose")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--voxel", a->voxel_m, "TSDF voxel [m] (0: from the frames' depth range, at least --min-voxel)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--truncation", a->truncation_m, "TSDF truncation [m] (0: from the depth range, at least 4 voxels)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--min-voxel", a->min_voxel_m, "Smallest voxel the depth-range rule may pick [m] (`ifs run`'s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--pixel-step", a->pixel_step, "Fuse every k-th pixel in u and v (`ifs run --mesh-pixel-step`)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 16));
+      ->check(whole(1, 16));
   cmd->add_option("--max-diff", a->max_diff_s, "Timestamp association window [s]")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   add_source_options(*cmd, a->source);

@@ -15,6 +15,7 @@
 #include <ifs/io/run_record.hpp>
 #include <ifs/odometry/odometry.hpp>
 
+#include "checks.hpp"
 #include "commands.hpp"
 #include "source_options.hpp"
 
@@ -49,6 +50,11 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
     for (const auto& m : run.matrix) rec.matrix->push_back({m[0], m[1], m[2]});
   }
   rec.frames_read = run.frames_read;
+  rec.notes = src.notes();
+  if (run.frames_read > 0) {
+    rec.depth_intrinsics = run.depth_intrinsics;
+    rec.color_intrinsics = run.color_intrinsics;
+  }
   rec.map_points = run.map ? run.map->size() : 0;
   rec.stages = run.stages;
   rec.total_s = run.total_s;
@@ -82,9 +88,13 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
     rec.backend = s;
   }
   if (const Trajectory* gt = src.ground_truth(); gt && !gt->empty()) evaluate_against_ground_truth(rec, *gt);
-  if (run.map) run.map->write_ply((fs::path(a.out_dir) / "map.ply").string());
+  if (run.map) {
+    run.map->write_ply((fs::path(a.out_dir) / "map.ply").string());
+    rec.extra_files.push_back("map.ply");
+  }
   if (run.mesh && run.mesh_stats) {
     write_mesh_ply((fs::path(a.out_dir) / "mesh.ply").string(), *run.mesh);
+    rec.extra_files.push_back("mesh.ply");
     const auto& m = *run.mesh_stats;
     rec.model = ModelSummary{"mesh", m.voxel_m, m.truncation_m, m.keyframes, run.mesh->vertices.size(),
                              run.mesh->triangles.size(), m.blocks, m.memory_bytes, m.integrate_s, m.extract_s};
@@ -102,6 +112,10 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
     if (rec.ate)
       std::printf("ATE RMSE %.4f m over %zu keyframes (ground truth path %.2f m)\n", rec.ate->rmse_m, rec.ate->pairs,
                   rec.ground_truth_path_m.value_or(0.0));
+    else if (rec.ground_truth_path_m)  // said, not left out: the ground truth is there
+      std::printf("ATE not computed: fewer than 3 keyframes match the ground truth within 0.02 s, or their positions "
+                  "cannot be aligned (%zu keyframes)\n",
+                  rec.trajectory.size());
     if (rec.backend && rec.backend->odometry_ate)
       std::printf("odometry alone: ATE RMSE %.4f m\n", rec.backend->odometry_ate->rmse_m);
     std::printf("wrote %s\n", a.out_dir.c_str());
@@ -110,9 +124,11 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
 
 void run_run(const RunArgs& a) {
   std::unique_ptr<FrameSource> src = open_input(a.input, a.config.source);
+  if (!a.quiet)
+    for (const std::string& n : src->notes()) std::fprintf(stderr, "ifs: note: %s\n", n.c_str());
   std::error_code ec;
   fs::create_directories(a.out_dir, ec);
-  if (ec || !fs::is_directory(a.out_dir)) throw InputError(a.out_dir, "cannot create output folder");
+  if (ec || !fs::is_directory(a.out_dir)) throw OutputError(a.out_dir, "cannot create output folder");
   Progress progress("odometry", src->size());
   OdometryCallbacks cb;
   cb.progress = [&](std::size_t done, std::optional<std::size_t>) { progress.update(done); };
@@ -122,9 +138,49 @@ void run_run(const RunArgs& a) {
   if (rec.keyframes.empty()) throw InputError(a.input, "no frame could start a trajectory (too few features with depth)");
 }
 
+// Options given that the run would not use: an error (a silently ignored option is a run the
+// user did not ask for).
+void reject_options_that_do_not_apply(const CLI::App& cmd, const PipelineConfig& c) {
+  struct Rule {
+    const char* option;
+    bool applies;
+    const char* needs;
+  };
+  const Rule rules[] = {
+      {"--keyframes", c.selector == "manual", "--selector manual"},
+      {"--selector-stride", c.selector == "stride", "--selector stride"},
+      {"--sharpness-level", c.selector == "sharpness", "--selector sharpness"},
+      {"--klt-mode", c.correspondence == "klt", "--correspondence klt"},
+      {"--dense", c.estimator == "hybrid", "--estimator hybrid"},
+      {"--refine-below", c.estimator == "auto", "--estimator auto (the default)"},
+  };
+  for (const Rule& r : rules)
+    if (cmd.count(r.option) > 0 && !r.applies)
+      throw InvalidArgument(std::string(r.option) + " applies only with " + r.needs);
+}
+
+// The run subcommand on `app`; `dry`: its callback checks the arguments and runs nothing.
+void add_run(CLI::App& app, bool dry);
+
 }  // namespace
 
-void add_run_command(CLI::App& app) {
+void add_run_command(CLI::App& app) { add_run(app, false); }
+
+void check_run_arguments(const std::vector<std::string>& args) {
+  CLI::App app;
+  add_run(app, true);
+  std::vector<std::string> reversed = {args.rbegin(), args.rend()};  // CLI11 takes them last first
+  reversed.push_back("run");
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InvalidArgument(e.what());
+  }
+}
+
+namespace {
+
+void add_run(CLI::App& app, bool dry) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Visual odometry with the Intelligent Frame Selector: trajectory, keyframes, map");
   cmd->add_option("INPUT", a->input, "Data-set folder (7-Scenes, TUM, pose list) or .oni file")->required();
@@ -136,16 +192,19 @@ void add_run_command(CLI::App& app) {
          "matching, no dense fallback); the other options given override it")
       ->trigger_on_parse();
   cmd->add_option("--selector", a->config.selector, "ifs | consecutive | stride | manual | sharpness")->capture_default_str();
-  cmd->add_option("--window", a->config.window, "Window N: frames after the origin it may be registered to")->capture_default_str();
+  cmd->add_option("--window", a->config.window, "Window N: frames after the origin it may be registered to")->capture_default_str()
+      ->check(whole(1, 100000));
   cmd->add_option("--features", a->config.features, "orb | sift | akaze | brisk | surf (where OpenCV has it)")->capture_default_str();
-  cmd->add_option("--max-features", a->config.max_features, "Keypoints per frame")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-features", a->config.max_features, "Keypoints per frame")->capture_default_str()
+      ->check(whole(1, 1e6));
   cmd->add_option("--max-depth-step", a->config.max_depth_step,
                  "Drop keypoints on depth edges: 3x3 depth spread above this fraction of z (0: off)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(0.0, 1.0));
   cmd->add_option("--orb-fast-threshold", a->config.orb_fast_threshold,
                  "ORB's FAST corner threshold [gray levels]; with --orb-detector grid the first pass per cell")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole(0, 255));
   cmd->add_option("--orb-detector", a->config.orb_detector,
                  "grid (FAST per grid cell, retried at --orb-fast-min-threshold where a cell has none; spread by a "
                  "quadtree) | opencv (cv::ORB as is)")
@@ -155,29 +214,31 @@ void add_run_command(CLI::App& app) {
                  "The grid detector's FAST threshold in cells where --orb-fast-threshold finds no corner "
                  "(<= --orb-fast-threshold)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole(0, 255));
   cmd->add_option("--matcher", a->config.matcher, "bf (brute force: fastest for binary descriptors) | flann (LSH / KD-tree)")->capture_default_str();
-  cmd->add_option("--ratio", a->config.ratio, "Lowe's ratio test")->capture_default_str();
+  cmd->add_option("--ratio", a->config.ratio, "Lowe's ratio test")->capture_default_str()
+      ->check(positive(1.0));
   cmd->add_flag("--mutual", a->config.mutual, "Keep only mutual nearest-neighbour matches");
   cmd->add_option("--estimator", a->config.estimator,
                  "auto (RANSAC on features for the selector; the chosen step refined by point-to-plane ICP; "
                  "dense alone from the motion prediction where features fail) | ransac (descriptor matches + "
                  "RANSAC/SVD) | icp | plane-icp | gicp (dense, from identity) | hybrid (RANSAC refined by --dense "
-                 "on every registration; dense alone when RANSAC fails)")
+                 "on every registration kept: keyframe steps and the back-end's edges; dense alone when RANSAC fails)")
       ->capture_default_str();
   cmd->add_flag_callback("--no-guided", [a] { a->config.guided.enabled = false; },
                          "No motion-aware matching (registrations with few inliers retried on matches searched "
                          "near the constant-velocity prediction)");
   cmd->add_option("--guided-trigger", a->config.guided.trigger_inliers,
                   "Registrations with fewer inliers than this are retried with guided matching")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(whole(0, 1e6));
   cmd->add_option("--guided-radius", a->config.guided.radius_m,
                   "Guided matching: search radius [m] around the predicted position (plus --guided-radius-per-m x depth)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive(10.0));
   cmd->add_option("--guided-radius-per-m", a->config.guided.radius_per_m, "Guided matching: radius growth per metre of depth")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative(10.0));
   cmd->add_flag_callback("--no-dense-fallback", [a] { a->config.dense_fallback = false; },
                          "No dense registration where no frame of a window has feature support (a tracking break "
                          "instead)");
@@ -185,12 +246,12 @@ void add_run_command(CLI::App& app) {
                   "auto: keyframe steps with fewer RANSAC inliers than this are refined by point-to-plane ICP "
                   "(0: none; more inliers: the features are trusted as they are)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole(0, 1e6));
   cmd->add_option("--degenerate-eigenvalue", a->config.degenerate_eigenvalue,
                   "auto: per-pair information eigenvalue below which a motion direction counts as unobserved "
                   "(kept from the features or the prediction)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--correspondence", a->config.correspondence,
                  "descriptors (feature matching) | klt (Shi-Tomasi corners tracked by pyramidal KLT)")
       ->capture_default_str();
@@ -201,28 +262,31 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--dense", a->config.dense, "The hybrid's refinement: icp | plane-icp | gicp")->capture_default_str();
   cmd->add_option("--dense-points", a->config.dense_points, "Point budget of the dense clouds")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole(1, 1e7));
   cmd->add_option("--ransac-threshold", a->config.ransac_threshold_m, "RANSAC inlier distance [m] (published: 0.03-0.065)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(positive(10.0));
   cmd->add_option("--ransac-iterations", a->config.ransac_iterations, "RANSAC hypotheses at most")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole(1, 1e8));
   cmd->add_flag("--prerejection", a->config.ransac_prerejection,
                 "RANSAC skips samples whose point distances no rigid motion keeps (faster where few matches are "
                 "right; may change a registration where such a sample's hypothesis had the most inliers)");
-  cmd->add_option("--min-inliers", a->config.min_inliers, "Inliers for a valid registration")->capture_default_str();
+  cmd->add_option("--min-inliers", a->config.min_inliers, "Inliers for a valid registration")->capture_default_str()
+      ->check(whole(3, 1e6));
   cmd->add_flag("--depth-weighted", a->config.depth_weighted, "Weight the least-squares refit by Kinect depth noise (z^2)");
   cmd->add_option("--robust-scale", a->config.robust_scale_m, "Cauchy scale [m] of a reweighted refit on the inliers (0: off)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative(10.0));
   cmd->add_option("--max-sigma", a->config.max_sigma_m,
                   "RANSAC results whose inliers fix the candidate's position worse than this one-sigma bound [m] "
                   "under the depth-noise model are invalid (inliers along a line, or few and far; 0: off)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative(10.0));
   cmd->add_option("--max-rotation-rate", a->config.max_rotation_rate_dps,
                   "Registrations that turn the camera faster than this [deg/s] over the time between their frames "
                   "are invalid (a half-turn flip between frames a few apart; 0: off)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative(1e6));
   // The mapping back-end.
   BackendSettings& be = a->config.backend;
   cmd->add_flag_callback("--no-backend", [a] {
@@ -240,11 +304,14 @@ void add_run_command(CLI::App& app) {
                          "No pose-graph optimisation (the graph is built and written, the poses stay the odometry's)");
   cmd->add_option("--loop-every", be.loop_every, "Look for loops at every K-th keyframe (the seed: 40)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole(1, 1e6));
   cmd->add_option("--local-edges", be.local_edges, "Registrations to the previous K keyframes (besides the odometry step)")
-      ->capture_default_str();
-  cmd->add_option("--loop-min-inliers", be.verify.min_inliers, "Feature inliers a loop or join needs")->capture_default_str();
-  cmd->add_option("--selector-stride", a->config.selector_stride, "k of --selector stride")->capture_default_str();
+      ->capture_default_str()
+      ->check(whole(0, 100));
+  cmd->add_option("--loop-min-inliers", be.verify.min_inliers, "Feature inliers a loop or join needs")->capture_default_str()
+      ->check(whole(3, 1e6));
+  cmd->add_option("--selector-stride", a->config.selector_stride, "k of --selector stride")->capture_default_str()
+      ->check(whole(1, 1e6));
   cmd->add_flag_callback("--no-verify", [a] { a->config.verify.enabled = false; },
                "IFS without its verification (the paper's rule alone). By default IFS takes a candidate beyond the window's best-supported frame only when a witness "
                "(a nearer frame above the threshold) registers to it with the same motion");
@@ -254,19 +321,21 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--verify-translation", a->config.verify.translation_m,
                  "IFS verification: largest disagreement of the two routes [m]")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative(100.0));
   cmd->add_option("--verify-rotation", a->config.verify.rotation_deg,
                  "IFS verification: largest disagreement of the two routes [deg]")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(in_range(0.0, 180.0));
   cmd->add_option("--verify-witnesses", a->config.verify.max_witnesses,
                  "IFS verification: witness frames tried per candidate at most")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole(1, 1000));
   cmd->add_option("--keyframes", a->config.keyframes_file, "Frame indices for --selector manual, one per line");
   cmd->add_option("--sharpness-level", a->config.sharpness_level, "Factor on the window's mean sharpness (--selector sharpness)")
-      ->capture_default_str();
-  cmd->add_option("--voxel", a->config.voxel_m, "Map voxel size [m]")->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(non_negative(1000.0));
+  cmd->add_option("--voxel", a->config.voxel_m, "Map voxel size [m]")->capture_default_str()
+      ->check(in_range(0.001, 10.0));
   cmd->add_flag_callback("--no-map", [a] { a->config.map = false; }, "No model (--model none)");
   cmd->add_option_function<std::string>(
          "--model",
@@ -281,21 +350,33 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--mesh-voxel", a->config.mesh_voxel_m,
                   "The mesh's TSDF voxel [m] (0: from the keyframes' depth range, at least 0.02)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative(1.0));
   cmd->add_option("--mesh-pixel-step", a->config.mesh_pixel_step,
                   "Every k-th pixel (in u and v) of the keyframes is kept for the model until the final poses")
       ->capture_default_str()
-      ->check(CLI::Range(1, 16));
+      ->check(whole(1, 16));
   cmd->add_flag("--full-matrix", a->config.full_matrix,
                 "Also register every frame to each of the N before it: matrix.csv (slow; for histogram pictures)");
   cmd->add_option("--threads", a->config.threads,
                   "Threads (0: all cores; 1: one). With more, frames are decoded and their features extracted ahead of "
                   "the selector, and the back-end runs beside the front-end; the output is the same for any number")
       ->capture_default_str()
-      ->check(CLI::Range(0u, 256u));
+      ->check(whole(0, 256));
   cmd->add_flag("--quiet", a->quiet, "Print nothing on success");
   add_source_options(*cmd, a->config.source);
-  cmd->callback([a] { run_run(*a); });
+  cmd->callback([a, cmd, dry] {
+    reject_options_that_do_not_apply(*cmd, a->config);
+    if (dry) {
+      try {
+        make_pipeline(a->config);  // the component names (selector, features, matcher, estimator, ...)
+      } catch (const InputError&) {
+        // A file the pipeline reads (--keyframes): the run itself reports it, as any input.
+      }
+    } else
+      run_run(*a);
+  });
 }
+
+}  // namespace
 
 }  // namespace ifs::cli

@@ -30,6 +30,7 @@
 #include <ifs/sim/hallway.hpp>
 #include <ifs/io/tum_io.hpp>
 
+#include "checks.hpp"
 #include "commands.hpp"
 #include "source_options.hpp"
 
@@ -85,9 +86,10 @@ std::string stamp(double t) {
 
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
-  if (!out) throw InputError(p.string(), "cannot open for writing");
+  if (!out) throw OutputError(p.string(), "cannot open for writing");
   out << text;
-  if (!out) throw InputError(p.string(), "write failed");
+  out.flush();
+  if (!out) throw OutputError(p.string(), "write failed");
 }
 
 void write_png(const fs::path& p, const cv::Mat& m) {
@@ -95,9 +97,10 @@ void write_png(const fs::path& p, const cv::Mat& m) {
   if (!cv::imencode(".png", m, buf, {cv::IMWRITE_PNG_COMPRESSION, 1}))
     throw InputError(p.string(), "cannot encode PNG");
   std::ofstream out(p, std::ios::binary);
-  if (!out) throw InputError(p.string(), "cannot open for writing");
+  if (!out) throw OutputError(p.string(), "cannot open for writing");
   out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size()));
-  if (!out) throw InputError(p.string(), "write failed");
+  out.flush();
+  if (!out) throw OutputError(p.string(), "write failed");
 }
 
 nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames, const std::string& variant) {
@@ -251,7 +254,7 @@ void run_synth_hallway(const SynthHallwayArgs& a) {
   fs::create_directories(out / "rgb", ec);
   fs::create_directories(out / "depth", ec);
   if (!fs::is_directory(out / "rgb") || !fs::is_directory(out / "depth"))
-    throw InputError(a.out_dir, "cannot create output folder");
+    throw OutputError(a.out_dir, "cannot create output folder");
 
   const auto t_start = std::chrono::steady_clock::now();
   std::vector<Pose> poses(n);
@@ -348,20 +351,20 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--trial", a->trial, "slow1 | slow2 | medium1 | medium2 | fast1 | fast2 | cart")
       ->capture_default_str()
       ->check(CLI::IsMember({"slow1", "slow2", "medium1", "medium2", "fast1", "fast2", "cart"}));
-  cmd->add_option("--speed", a->speed, "Custom dog speed [m/s] instead of a trial's")->check(CLI::PositiveNumber);
-  cmd->add_option("--length", a->length_m, "Distance walked [m]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--speed", a->speed, "Custom dog speed [m/s] instead of a trial's")->check(positive());
+  cmd->add_option("--length", a->length_m, "Distance walked [m]")->capture_default_str()->check(positive());
   cmd->add_option("--seed", a->seed, "Seed of the gait phase, textures and noise")->capture_default_str();
   cmd->add_option("--subframes", a->subframes, "Renders averaged over the exposure (1: no blur)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 64));
-  cmd->add_option("--exposure", a->exposure_ms, "Exposure [ms]")->capture_default_str()->check(CLI::Range(0.0, 100.0));
+      ->check(whole(1, 64));
+  cmd->add_option("--exposure", a->exposure_ms, "Exposure [ms]")->capture_default_str()->check(in_range(0.0, 100.0));
   cmd->add_flag("--no-depth-noise", a->no_depth_noise, "Exact depth (range limits still apply)");
   cmd->add_option("--color-noise", a->color_noise, "Color sensor noise sigma [8-bit levels] (default 1.5; over --variant)")
-      ->check(CLI::Range(0.0, 50.0));
+      ->check(in_range(0.0, 50.0));
   cmd->add_option("--featureless-start", a->featureless_start_m, "Start of the plain stretch [m] (default 0.55 length)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--featureless-length", a->featureless_length_m, "Length of the plain stretch [m] (default 7; over --variant)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   // Variation knobs: a named variant, each single option overriding it (all recorded in hallway.json).
   cmd->add_option("--variant", a->variant,
                   "Hallway variant: default (the paper-like hallway) | plain (low-contrast walls, no notice boards, "

@@ -4,11 +4,30 @@
 // in an explicit table (no self-registration: static registrars are dropped by linkers).
 #pragma once
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 namespace CLI {
 class App;
 }
 
 namespace ifs::cli {
+
+/// A command that finished its work but must not report success (`ifs compare` with failed
+/// runs): main prints "ifs: error: " and the message and exits with `code`.
+class CommandFailed : public std::runtime_error {
+ public:
+  CommandFailed(int code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  int code() const noexcept { return code_; }
+
+ private:
+  int code_;
+};
+
+/// Checks `ifs run` arguments (as after "run": INPUT, options) without running anything: the
+/// parser's checks, options that do not apply, the component names. Throws InvalidArgument.
+void check_run_arguments(const std::vector<std::string>& args);
 
 void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);

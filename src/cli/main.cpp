@@ -38,7 +38,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end the parse with success; every other parse error is a usage
+    // error: exit 2 with the message prefixed as the others (not CLI11's own codes, 101-115).
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    std::cerr << "ifs: error: " << e.what() << "\nRun with --help for more information.\n";
+    return 2;
+  } catch (const ifs::cli::CommandFailed& e) {
+    std::cerr << "ifs: error: " << e.what() << '\n';
+    return e.code();
   } catch (const ifs::InputError& e) {
     std::cerr << "ifs: error: " << e.what() << '\n';
     return 2;
@@ -47,6 +54,11 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "ifs: error: " << e.what() << '\n';
+    return 1;
+  }
+  // What was printed must have reached stdout (a full disk, a closed pipe): else it is a failure.
+  if (!(std::cout << std::flush) || std::fflush(stdout) != 0) {
+    std::cerr << "ifs: error: stdout: write failed\n";
     return 1;
   }
   return 0;

@@ -8,24 +8,27 @@
 
 #include <CLI/CLI.hpp>
 
+#include "checks.hpp"
+
 
 namespace ifs::cli {
 
 void add_source_options(CLI::App& cmd, SourceOptions& o) {
   cmd.add_option("--first", o.first, "First frame to use (0-based position in the sequence)")
+      ->check(whole())
       ->group("Input");
-  cmd.add_option("--last", o.last, "Last frame to use (0-based position, inclusive)")->group("Input");
+  cmd.add_option("--last", o.last, "Last frame to use (0-based position, inclusive)")->check(whole())->group("Input");
   cmd.add_option("--stride", o.stride, "Use every k-th frame (imitates a faster-moving sensor)")
-      ->check(CLI::PositiveNumber)
+      ->check(whole(1, 1e9))
       ->group("Input");
   cmd.add_option("--min-depth", o.min_depth_m, "Ignore depth nearer than this [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative(1000.0))
       ->group("Input");
   cmd.add_option("--max-depth", o.max_depth_m, "Ignore depth farther than this [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(positive(1000.0))
       ->group("Input");
   cmd.add_option("--fps", o.fps, "Frame rate for data sets without timestamps (7-Scenes: 30)")
-      ->check(CLI::PositiveNumber)
+      ->check(in_range(0.001, 10000.0))
       ->group("Input");
   cmd.add_option("--intrinsics", o.intrinsics,
                  "Camera intrinsics: 'fx,fy,cx,cy', a TUM camera name (fr1, fr2, fr3) or a file "
@@ -36,7 +39,7 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
                  "(default: measured on 5 frames of a folder, see ifs info; an .oni: its .oni.json sidecar)")
       ->group("Input");
   cmd.add_option("--depth-scale", o.depth_scale, "Raw depth units per metre (TUM: 5000, mm: 1000)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive(1e9))
       ->group("Input");
   cmd.add_option("--depth-filter", o.depth_filter, "Depth filter: none | median | bilateral (holes stay holes)")
       ->capture_default_str()

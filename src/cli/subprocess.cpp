@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <stdexcept>
+#include <string>
 
 namespace ifs::cli {
 
@@ -34,12 +35,43 @@ pid_t spawn_self(const std::vector<std::string>& args, const std::string& stdout
   return pid;
 }
 
+namespace {
+volatile sig_atomic_t g_caught = 0;
+extern "C" void remember_signal(int s) { g_caught = s; }
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  g_caught = 0;
+  struct sigaction sa {};
+  sa.sa_handler = remember_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a waiting wait4 returns EINTR
+  ::sigaction(SIGINT, &sa, &old_int_);
+  ::sigaction(SIGTERM, &sa, &old_term_);
+}
+
+InterruptGuard::~InterruptGuard() {
+  ::sigaction(SIGINT, &old_int_, nullptr);
+  ::sigaction(SIGTERM, &old_term_, nullptr);
+  g_caught = 0;  // (the owner has acted on it)
+}
+
+int InterruptGuard::caught() { return g_caught; }
+
+std::string signal_name(int signal) {
+  if (signal == SIGINT) return "SIGINT";
+  if (signal == SIGTERM) return "SIGTERM";
+  return "signal " + std::to_string(signal);
+}
+
 ChildResult wait_child(pid_t pid, pid_t* which) {
   ChildResult r;
   pid_t got = -1;
-  do {
+  for (;;) {
+    if (const int s = InterruptGuard::caught()) throw Interrupted{s};
     got = ::wait4(pid, &r.status, 0, &r.usage);
-  } while (got < 0 && errno == EINTR);
+    if (got >= 0 || errno != EINTR) break;
+  }
   if (got < 0) throw std::runtime_error("ifs: no child process to wait for");
   if (which) *which = got;
   return r;

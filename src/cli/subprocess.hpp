@@ -4,6 +4,7 @@
 // process of its own).
 #pragma once
 
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/types.h>
 
@@ -28,7 +29,31 @@ pid_t spawn_self(const std::vector<std::string>& args, const std::string& stdout
                  const std::string& stderr_path = "");
 
 /// Waits for any child spawn_self started (pid set), or for `pid`: which one ended, and how.
-/// Throws std::runtime_error when there is none to wait for.
+/// Throws std::runtime_error when there is none to wait for, and Interrupted when a signal an
+/// InterruptGuard watches arrives meanwhile.
 ChildResult wait_child(pid_t pid, pid_t* which = nullptr);
+
+/// SIGINT or SIGTERM arrived while an InterruptGuard was watching.
+struct Interrupted {
+  int signal;
+};
+
+/// While alive, SIGINT and SIGTERM are caught (and remembered) instead of ending the process,
+/// so that the owner can stop its children first; the previous handlers come back after.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  /// The signal caught, 0 for none.
+  static int caught();
+
+ private:
+  struct sigaction old_int_ {}, old_term_{};
+};
+
+/// The signal's name ("SIGTERM"), or its number.
+std::string signal_name(int signal);
 
 }  // namespace ifs::cli

@@ -94,7 +94,7 @@ class Fields {
   }
   double number(std::size_t i) const {
     double v = 0.0;
-    if (!detail::parse_double(f_[i], v)) fail("field " + std::to_string(i + 1) + ": expected a number, found '" + f_[i] + "'");
+    if (!detail::parse_double(f_[i], v)) fail("field " + std::to_string(i + 1) + ": expected a number, found '" + excerpt(f_[i]) + "'");
     return v;
   }
   long long integer(std::size_t i) const {
@@ -102,7 +102,7 @@ class Fields {
     char* end = nullptr;
     const long long v = std::strtoll(f_[i].c_str(), &end, 10);
     if (f_[i].empty() || end != f_[i].c_str() + f_[i].size() || errno == ERANGE)
-      fail("field " + std::to_string(i + 1) + ": expected a whole number, found '" + f_[i] + "'");
+      fail("field " + std::to_string(i + 1) + ": expected a whole number, found '" + excerpt(f_[i]) + "'");
     return v;
   }
   /// x y z qx qy qz qw from field i on.
@@ -146,7 +146,7 @@ void write_g2o(const std::string& path, const PoseGraph& g) {
                             std::to_string(g.nodes.size()) + " nodes)");
   }
   std::ofstream out(path);
-  if (!out) throw InputError(path, "cannot open for writing");
+  if (!out) throw OutputError(path, "cannot open for writing");
   out << std::setprecision(17);
   out << "# ifs pose graph, g2o format: " << g.nodes.size() << " nodes, " << active << " edges\n"
       << "# VERTEX_SE3:QUAT id x y z qx qy qz qw: T_world_camera of node id\n"
@@ -172,7 +172,7 @@ void write_g2o(const std::string& path, const PoseGraph& g) {
     out << '\n';
   }
   out.flush();
-  if (!out) throw InputError(path, "write failed");
+  if (!out) throw OutputError(path, "write failed");
 }
 
 PoseGraph read_g2o(const std::string& path) {
@@ -228,7 +228,7 @@ PoseGraph read_g2o(const std::string& path) {
       have_next_kind = false;
       pending.push_back(p);
     } else if (f[0] != "FIX") {
-      f.fail("unknown record '" + f[0] + "' (this reader knows " + kVertexTag + ", " + kEdgeTag + " and FIX)");
+      f.fail("unknown record '" + excerpt(f[0]) + "' (this reader knows " + kVertexTag + ", " + kEdgeTag + " and FIX)");
     }
   }
   for (PendingEdge& p : pending) {

@@ -71,7 +71,7 @@ void write_mesh_ply(const std::string& path, const TriangleMesh& mesh) {
       if (i >= nv) throw InvalidArgument("write_mesh_ply: vertex index " + std::to_string(i) + " out of range");
 
   std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path, "cannot open for writing");
+  if (!out) throw OutputError(path, "cannot open for writing");
   std::ostringstream header;
   header << "ply\nformat binary_little_endian 1.0\ncomment written by ifs\nelement vertex " << nv
          << "\nproperty float x\nproperty float y\nproperty float z\n";
@@ -93,9 +93,9 @@ void write_mesh_ply(const std::string& path, const TriangleMesh& mesh) {
   }
   out.write(buf.data(), std::streamsize(buf.size()));
   out.flush();
-  if (!out) throw InputError(path, "write failed");
+  if (!out) throw OutputError(path, "write failed");
   out.close();
-  if (!out) throw InputError(path, "write failed on close");
+  if (!out) throw OutputError(path, "write failed on close");
 }
 
 TriangleMesh read_mesh_ply(const std::string& path) {
@@ -124,7 +124,7 @@ TriangleMesh read_mesh_ply(const std::string& path) {
     if (word == "format") {
       std::string fmt, version;
       ls >> fmt >> version;
-      if (fmt != "binary_little_endian") fail("unsupported format '" + fmt + "' (binary_little_endian only)", line_no);
+      if (fmt != "binary_little_endian") fail("unsupported format '" + excerpt(fmt) + "' (binary_little_endian only)", line_no);
       format_ok = true;
     } else if (word == "element") {
       Element e;
@@ -140,7 +140,7 @@ TriangleMesh read_mesh_ply(const std::string& path) {
       if (t == "list") {
         p.list = true;
         ls >> p.count_type >> p.type >> p.name;
-        if (type_size(p.count_type) == 0) fail("unknown list count type '" + p.count_type + "'", line_no);
+        if (type_size(p.count_type) == 0) fail("unknown list count type '" + excerpt(p.count_type) + "'", line_no);
       } else {
         p.type = t;
         ls >> p.name;
@@ -148,12 +148,25 @@ TriangleMesh read_mesh_ply(const std::string& path) {
       if (p.name.empty() || type_size(p.type) == 0) fail("malformed property line", line_no);
       elements.back().props.push_back(p);
     } else {
-      fail("unexpected header line '" + line + "'", line_no);
+      fail("unexpected header line '" + excerpt(line) + "'", line_no);
     }
   }
   if (!format_ok) fail("no format line");
 
   // ---- body ----
+  // The bytes after the header bound every element's count: a header that claims more than the
+  // file holds is refused before anything is allocated (4294967295 vertices threw bad_alloc).
+  const std::streamoff body_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_end = in.tellg();
+  in.seekg(body_start);
+  std::size_t left = body_start >= 0 && file_end >= body_start ? std::size_t(file_end - body_start) : 0;
+  auto fits = [&](const Element& e, std::size_t bytes_each) {
+    if (bytes_each > 0 && e.count > left / bytes_each)
+      fail("element " + e.name + " claims " + std::to_string(e.count) + " entries of " + std::to_string(bytes_each) +
+           " bytes, more than the " + std::to_string(left) + " bytes the file has after its header");
+    left -= e.count * bytes_each;
+  };
   TriangleMesh mesh;
   std::vector<unsigned char> rec;
   auto read_bytes = [&](std::size_t n, const std::string& what) {
@@ -180,6 +193,7 @@ TriangleMesh read_mesh_ply(const std::string& path) {
       }
       if (off[0] < 0 || off[1] < 0 || off[2] < 0) fail("element vertex lacks float x, y or z");
       const bool color = off[3] >= 0 && off[4] >= 0 && off[5] >= 0;
+      fits(e, stride);
       mesh.vertices.reserve(e.count);
       for (std::size_t i = 0; i < e.count; ++i) {
         read_bytes(stride, "vertex " + std::to_string(i));
@@ -195,6 +209,7 @@ TriangleMesh read_mesh_ply(const std::string& path) {
           (e.props[0].type != "int" && e.props[0].type != "uint" && e.props[0].type != "int32" &&
            e.props[0].type != "uint32"))
         fail("element face must be one 'property list uchar int vertex_indices'");
+      fits(e, 13);  // a triangle: its count byte and three 4-byte indices
       mesh.triangles.reserve(e.count);
       for (std::size_t i = 0; i < e.count; ++i) {
         read_bytes(1, "face " + std::to_string(i));
@@ -215,7 +230,9 @@ TriangleMesh read_mesh_ply(const std::string& path) {
         if (p.list) fail("list property in element '" + e.name + "' is not supported");
         stride += type_size(p.type);
       }
-      for (std::size_t i = 0; i < e.count; ++i) read_bytes(stride, "element " + e.name);
+      fits(e, stride);
+      if (stride > 0)
+        for (std::size_t i = 0; i < e.count; ++i) read_bytes(stride, "element " + e.name);
     }
   }
   if (!have_vertices) fail("no element vertex");

@@ -5,6 +5,7 @@
 #include <ifs/io/run_record.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
@@ -46,10 +47,10 @@ constexpr const char* kLoopsHeader = "from,to,source,score,inliers,overlap,accep
 /// Writes one file: opened, filled by `body`, flushed and checked.
 void write_file(const fs::path& file, const std::function<void(std::ostream&)>& body) {
   std::ofstream out(file);
-  if (!out) throw InputError(file.string(), "cannot open for writing");
+  if (!out) throw OutputError(file.string(), "cannot open for writing");
   body(out);
   out.flush();
-  if (!out) throw InputError(file.string(), "write failed");
+  if (!out) throw OutputError(file.string(), "write failed");
 }
 
 void write_keyframes(std::ostream& out, const std::vector<KeyframeRow>& rows) {
@@ -148,7 +149,7 @@ class Row {
 
   [[noreturn]] void fail(const std::string& message) const { throw InputError(file_, message, line_); }
   [[noreturn]] void bad(std::size_t k, const std::string& expected, const std::string& value) const {
-    fail("column '" + names_[k] + "': expected " + expected + ", found '" + value + "'");
+    fail("column '" + names_[k] + "': expected " + expected + ", found '" + excerpt(value) + "'");
   }
 
   const std::string& text(std::size_t k) const { return fields_[k]; }
@@ -457,6 +458,13 @@ void read_run_json(const fs::path& file, RunRecord& rec) {
     if (b.contains("odometry_ate")) s.odometry_ate = ate_of(r, b["odometry_ate"], "backend.odometry_ate.");
     rec.backend = s;
   }
+  if (j.contains("files")) {
+    if (!j["files"].is_array()) r.fail("files", "expected a list of file names");
+    for (const auto& f : j["files"]) {
+      if (!f.is_string()) r.fail("files", "expected a list of file names");
+      rec.files.push_back(f.get<std::string>());
+    }
+  }
   if (j.contains("model")) {
     const json& m = j["model"];
     ModelSummary s;
@@ -512,7 +520,18 @@ void evaluate_against_ground_truth(RunRecord& rec, const Trajectory& gt) {
   if (ate.valid)
     rec.ate = AteSummary{ate.translation.rmse, ate.translation.mean,  ate.translation.median,
                          ate.translation.max,  ate.translation.pairs, "se3"};
-  rec.ground_truth_path_m = gt.path_length_m();
+  // The path of the frames the run read (--first / --last / a partial read), not of the whole
+  // sequence: the ground truth within their time span (0.02 s either side).
+  double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+  for (const FrameRecord& f : rec.frames) t0 = std::min(t0, f.timestamp_s), t1 = std::max(t1, f.timestamp_s);
+  if (rec.frames.empty()) {
+    rec.ground_truth_path_m = gt.path_length_m();
+  } else {
+    Trajectory span;
+    for (const StampedPose& p : gt)
+      if (p.timestamp_s >= t0 - 0.02 && p.timestamp_s <= t1 + 0.02) span.push_back(p);
+    rec.ground_truth_path_m = span.path_length_m();
+  }
   if (rec.backend && rec.odometry) {
     const AteResult o = absolute_trajectory_error(gt, *rec.odometry, 0.02);
     if (o.valid)
@@ -533,7 +552,17 @@ std::string run_json_text(const RunRecord& rec) {
   json j;
   j["schema_version"] = kRunSchemaVersion;
   j["input"] = rec.input;
+  j["files"] = rec.files;
   j["kind"] = rec.kind;
+  if (rec.depth_intrinsics) {
+    auto k_json = [](const PinholeIntrinsics& k) {
+      return json{{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height}};
+    };
+    j["intrinsics"] = {{"depth", k_json(*rec.depth_intrinsics)},
+                       {"color", rec.color_intrinsics && rec.color_intrinsics->valid() ? k_json(*rec.color_intrinsics)
+                                                                                       : json("registered to depth")}};
+  }
+  j["notes"] = rec.notes;
   j["parameters"] = parameters_object(rec.parameters_json);
   const RunCounts& n = s.counts;
   j["counts"] = {{"frames", n.frames},
@@ -587,12 +616,36 @@ std::string run_json_text(const RunRecord& rec) {
   return j.dump(2) + '\n';
 }
 
+const std::vector<std::string>& run_output_names() {
+  static const std::vector<std::string> names = {"trajectory.tum", "odometry.tum", "keyframes.txt", "frames.csv",
+                                                 "windows.csv",    "matrix.csv",   "loops.csv",     "graph.g2o",
+                                                 "map.ply",        "mesh.ply",     "run.json"};
+  return names;
+}
+
+namespace {
+// The files write_run_record writes for `rec`, then the caller's.
+std::vector<std::string> files_of(const RunRecord& rec) {
+  std::vector<std::string> f = {"trajectory.tum", "keyframes.txt", "frames.csv", "windows.csv"};
+  if (rec.matrix) f.push_back("matrix.csv");
+  if (rec.odometry) f.push_back("odometry.tum");
+  if (rec.loops) f.push_back("loops.csv");
+  if (rec.graph) f.push_back("graph.g2o");
+  f.push_back("run.json");
+  for (const auto& e : rec.extra_files) f.push_back(e);
+  return f;
+}
+}  // namespace
+
 void write_run_record(const std::string& dir_name, const RunRecord& rec) {
-  const std::string run_json = run_json_text(rec);  // before any file: a bad parameters_json writes nothing
+  const std::vector<std::string> files = files_of(rec);
+  RunRecord listed = rec;
+  listed.files = files;
+  const std::string run_json = run_json_text(listed);  // before any file: a bad parameters_json writes nothing
   const fs::path dir(dir_name);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw InputError(dir_name, "cannot create output folder");
+  if (ec || !fs::is_directory(dir)) throw OutputError(dir_name, "cannot create output folder");
   write_file(dir / "trajectory.tum", [&](std::ostream& out) {
     out << kTrajectoryHeader << rec.selector << ", " << rec.trajectory.size() << " keyframes, "
         << rec.breaks.size() + 1 << " segment(s)\n# timestamp tx ty tz qx qy qz qw\n";
@@ -622,6 +675,16 @@ void write_run_record(const std::string& dir_name, const RunRecord& rec) {
     });
   if (rec.graph) write_g2o((dir / "graph.g2o").string(), *rec.graph);
   write_file(dir / "run.json", [&](std::ostream& out) { out << run_json; });
+  // Outputs of an earlier run that this one did not write (map.ply after --no-map, matrix.csv
+  // without --full-matrix): files of ifs's own names only, never folders or other files.
+  for (const std::string& name : run_output_names()) {
+    if (std::find(files.begin(), files.end(), name) != files.end()) continue;
+    const fs::path p = dir / name;
+    std::error_code e;
+    const fs::file_status st = fs::symlink_status(p, e);
+    if (e || !(fs::is_regular_file(st) || fs::is_symlink(st))) continue;
+    if (!fs::remove(p, e) || e) throw OutputError(p.string(), "cannot remove this output of an earlier run");
+  }
 }
 
 RunRecord read_run_record(const std::string& dir_name) {

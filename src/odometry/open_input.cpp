@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
 #include <sstream>
 #include <vector>
 
@@ -24,7 +25,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::optional<PinholeIntrinsics> parse_intrinsics(const std::string& s) {
+// The value of `option` (--intrinsics, --color-intrinsics): the error names the option given.
+std::optional<PinholeIntrinsics> parse_intrinsics(const std::string& s, const char* option) {
   if (s.empty()) return std::nullopt;
   if (auto k = tum_intrinsics(s)) return k;
   std::string text = s;
@@ -41,7 +43,8 @@ std::optional<PinholeIntrinsics> parse_intrinsics(const std::string& s) {
   double x;
   while (in >> x) v.push_back(x);
   if (!in.eof() || v.size() != 4)
-    throw InvalidArgument("--intrinsics '" + s + "': expected fx,fy,cx,cy, a TUM camera name or a file with 4 numbers");
+    throw InvalidArgument(std::string(option) + " '" + excerpt(s) +
+                          "': expected fx,fy,cx,cy, a TUM camera name or a file with 4 numbers");
   PinholeIntrinsics k;
   k.fx = v[0];
   k.fy = v[1];
@@ -61,27 +64,30 @@ bool has_extension(const std::string& path, const std::string& ext) {
 std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceConfig& o) {
   std::error_code ec;
   const auto st = fs::status(input, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) throw InputError(input, "cannot access: " + ec.message());
   if (ec || !fs::exists(st)) throw InputError(input, "no such file or folder");
 
   std::unique_ptr<FrameSource> src;
   if (fs::is_directory(st)) {
     FolderOptions fo;
-    fo.intrinsics = parse_intrinsics(o.intrinsics);
+    fo.intrinsics = parse_intrinsics(o.intrinsics, "--intrinsics");
     fo.fps = o.fps;
     fo.depth_scale = o.depth_scale;
     if (o.color_intrinsics == "registered")
       fo.color_intrinsics = PinholeIntrinsics{};
     else if (!o.color_intrinsics.empty())
-      fo.color_intrinsics = parse_intrinsics(o.color_intrinsics);
+      fo.color_intrinsics = parse_intrinsics(o.color_intrinsics, "--color-intrinsics");
     src = open_folder(input, fo);
   } else if (has_extension(input, ".oni")) {
+    // (a FIFO or a device would block OpenNI2's reader, or feed it forever)
+    if (!fs::is_regular_file(st)) throw InputError(input, "not a regular file (an .oni recording is a file)");
 #ifdef IFS_HAVE_OPENNI2
     OniOptions oo;
-    oo.intrinsics = parse_intrinsics(o.intrinsics);
+    oo.intrinsics = parse_intrinsics(o.intrinsics, "--intrinsics");
     if (o.color_intrinsics == "registered")
       oo.color_intrinsics = PinholeIntrinsics{};
     else if (!o.color_intrinsics.empty())
-      oo.color_intrinsics = parse_intrinsics(o.color_intrinsics);
+      oo.color_intrinsics = parse_intrinsics(o.color_intrinsics, "--color-intrinsics");
     src = open_oni(input, oo);
 #else
     throw InputError(input, "this ifs was built without OpenNI2, so it cannot read .oni files");
@@ -91,6 +97,10 @@ std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceCo
   }
 
   if (o.first != 0 || o.last || o.stride != 1) {
+    // A range that selects nothing is a mistake to name, not an empty run.
+    if (const std::optional<std::size_t> n = src->size(); n && o.first >= *n)
+      throw InputError(input, "--first " + std::to_string(o.first) + " is past the last frame: it has " + std::to_string(*n) +
+                                  " frames (0 to " + std::to_string(*n == 0 ? 0 : *n - 1) + ")");
     RangeOptions r;
     r.first = o.first;
     r.last = o.last.value_or(std::numeric_limits<std::size_t>::max());

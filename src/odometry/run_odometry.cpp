@@ -309,6 +309,10 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     rec.decode_s += r.decode_s;
     features_s += r.features_s;  // found by push(): counted as push() would
     Frame& f = r.frame;
+    if (rec.frames_read == 0) {
+      rec.depth_intrinsics = f.intrinsics;
+      rec.color_intrinsics = f.color_intrinsics;
+    }
     if (r.features || config.full_matrix || graph) {
       const auto tf = Clock::now();
       auto feats = r.features ? p.store.add(f, std::move(r.features)) : p.store.add(f);

@@ -74,6 +74,17 @@ bool is_file(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
+// Why `p` is not a readable file, in words: "does not exist", "is a folder, not a file",
+// "cannot be accessed: Too many levels of symbolic links", ...
+std::string why_not_a_file(const fs::path& p) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) return "cannot be accessed: " + ec.message();
+  if (!fs::exists(st)) return "does not exist";
+  if (fs::is_directory(st)) return "is a folder, not a file";
+  return "is not a regular file";
+}
+
 bool is_dir(const fs::path& p) {
   std::error_code ec;
   return fs::is_directory(p, ec);
@@ -427,8 +438,11 @@ class ImageFolderSource final : public FrameSource, public ColorRegistrationInfo
   const Trajectory* ground_truth() const override { return gt_ ? &*gt_ : nullptr; }
   std::string kind() const override { return kind_; }
   double fps() const override { return fps_; }
+  std::vector<std::string> notes() const override { return notes_; }
+  void add_note(std::string n) { notes_.push_back(std::move(n)); }
 
  private:
+  std::vector<std::string> notes_;
   std::string kind_;
   std::vector<FrameFiles> files_;
   PinholeIntrinsics k_;
@@ -656,6 +670,7 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
     throw InputError(folder, "no 7-Scenes frames (frame-NNNNNN.color.jpg|png) in the folder");
 
   PinholeIntrinsics k;
+  bool default_k = false;
   if (o.intrinsics) {
     k = *o.intrinsics;
   } else if (auto named = named_intrinsics(o.intrinsics_name, dir)) {
@@ -671,8 +686,20 @@ std::unique_ptr<FrameSource> open_7scenes(const std::string& folder, const Folde
         if (k_file.empty() && !d.empty() && is_file(d / name)) k_file = (d / name).string();
     // Else the 7-Scenes / KinectFusion depth camera default.
     k = k_file.empty() ? make_k(585.0, 585.0, 320.0, 240.0) : read_k_matrix_file(k_file);
+    if (k_file.empty()) default_k = true;
   }
   auto src = std::make_unique<ImageFolderSource>("7scenes", std::move(files), k, 1.0 / scale, fps, std::move(gt));
+  if (default_k)
+    src->add_note("no intrinsics given or found (camera-intrinsics.txt): the 7-Scenes depth camera's fx 585 fy 585 "
+                  "cx 320 cy 240 are assumed; --intrinsics sets them");
+  // A jump in the frame numbers is a gap in time (30 frames a second): say where.
+  const auto& fl = src->files();
+  for (std::size_t i = 1; i < fl.size(); ++i)
+    if (fl[i].index - fl[i - 1].index > 30) {
+      src->add_note("frame numbers jump from " + std::to_string(fl[i - 1].index) + " to " + std::to_string(fl[i].index) +
+                    " (" + std::to_string(fl[i].index - fl[i - 1].index - 1) + " frames missing)");
+      break;  // the first one; more would be noise
+    }
   // 7-Scenes frames are the raw, unregistered Kinect streams (the color camera has a wider
   // field of view than the depth camera); other data in this layout are registered: measured.
   decide_color_registration(*src, o);
@@ -684,15 +711,15 @@ std::unique_ptr<FrameSource> open_tum(const std::string& folder, const FolderOpt
   const fs::path dir(folder);
   const double scale = positive_option(o.depth_scale, 5000.0, "depth scale");
   const std::string rgb_path = join(dir, "rgb.txt"), depth_path = join(dir, "depth.txt");
-  if (!is_file(rgb_path)) throw InputError(rgb_path, "TUM image list does not exist");
-  if (!is_file(depth_path)) throw InputError(depth_path, "TUM image list does not exist");
+  if (!is_file(rgb_path)) throw InputError(rgb_path, "TUM image list " + why_not_a_file(rgb_path));
+  if (!is_file(depth_path)) throw InputError(depth_path, "TUM image list " + why_not_a_file(depth_path));
   const std::vector<TumListEntry> rgb = read_tum_list(rgb_path);
   const std::vector<TumListEntry> depth = read_tum_list(depth_path);
   for (const auto* list : {&rgb, &depth}) {
     const std::string& name = list == &rgb ? rgb_path : depth_path;
     if (list->empty()) throw InputError(name, "the list names no images");
     for (const TumListEntry& e : *list)
-      if (!is_file(dir / e.path)) throw InputError(name, "image '" + e.path + "' does not exist", e.line);
+      if (!is_file(dir / e.path)) throw InputError(name, "image '" + excerpt(e.path) + "' " + why_not_a_file(dir / e.path), e.line);
   }
   const auto pairs = associate_tum_lists(rgb, depth, 0.02);
   if (pairs.empty())
@@ -718,6 +745,7 @@ std::unique_ptr<FrameSource> open_tum(const std::string& folder, const FolderOpt
   if (is_file(dir / "groundtruth.txt")) gt = read_tum(join(dir, "groundtruth.txt"));
 
   PinholeIntrinsics k;
+  std::string k_note;
   if (o.intrinsics) {
     k = *o.intrinsics;
   } else if (auto named = named_intrinsics(o.intrinsics_name, dir)) {
@@ -729,11 +757,19 @@ std::unique_ptr<FrameSource> open_tum(const std::string& folder, const FolderOpt
                                        ? dir.lexically_normal().parent_path().filename().string()
                                        : dir.lexically_normal().filename().string());
     std::optional<PinholeIntrinsics> guess;
+    const char* guessed = nullptr;
     for (const char* n : {"freiburg1", "freiburg2", "freiburg3"})
-      if (base.find(n) != std::string::npos) guess = tum_intrinsics(n);
+      if (base.find(n) != std::string::npos) guess = tum_intrinsics(n), guessed = n;
     k = guess ? *guess : generic_kinect_intrinsics();
+    k_note = guess ? std::string("no intrinsics given or found: the TUM ") + guessed +
+                         " camera's are assumed from the folder's name; --intrinsics sets them"
+                   : "no intrinsics given or found: a generic Kinect's (fx 525 fy 525) are assumed; --intrinsics sets them";
   }
   auto src = std::make_unique<ImageFolderSource>("tum", std::move(files), k, 1.0 / scale, fps, std::move(gt));
+  if (!k_note.empty()) src->add_note(k_note);
+  if (pairs.size() < rgb.size())
+    src->add_note(std::to_string(rgb.size() - pairs.size()) + " of " + std::to_string(rgb.size()) +
+                  " rgb.txt frames have no depth.txt frame within 0.02 s and are left out");
   decide_color_registration(*src, o);
   return src;
 }

@@ -28,7 +28,9 @@ namespace fs = std::filesystem;
 std::vector<unsigned char> read_bytes(const std::string& path) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) throw InputError(path, "image file cannot be accessed: " + ec.message());
   if (ec || !fs::exists(st)) throw InputError(path, "image file does not exist");
+  if (fs::is_directory(st)) throw InputError(path, "image path is a folder, not a file");
   if (!fs::is_regular_file(st)) throw InputError(path, "image path is not a regular file");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw InputError(path, "cannot open image file");

@@ -52,8 +52,10 @@ fs::path* CompareCli::out_ = nullptr;
 CliResult* CompareCli::result_ = nullptr;
 
 TEST_F(CompareCli, WritesTheTablesAndReportsTheFailingMethod) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  // The tables are written, and the failed run makes the exit status 3 (it was 0).
+  ASSERT_EQ(result_->exit_code, 3) << result_->err;
   EXPECT_NE(result_->out.find("3 runs (1 failed)"), std::string::npos) << result_->out;
+  EXPECT_NE(result_->err.find("ifs: error: 1 of 3 runs failed"), std::string::npos) << result_->err;
   const fs::path o = *out_ / "out";
   std::ifstream js(o / "results.json");
   const nlohmann::json j = nlohmann::json::parse(js);
@@ -76,7 +78,7 @@ TEST_F(CompareCli, WritesTheTablesAndReportsTheFailingMethod) {
 }
 
 TEST_F(CompareCli, ReportRendersInHeadlessChromium) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  ASSERT_EQ(result_->exit_code, 3) << result_->err;  // the "broken" method fails
   const std::string browser = chromium();
   ASSERT_FALSE(browser.empty()) << "headless Chromium is needed (apt-get install chromium)";
   const fs::path report = *out_ / "out" / "report.html";
@@ -158,7 +160,7 @@ std::string rendered_dom(const std::string& browser, const fs::path& report, con
 }
 
 TEST_F(CompareCli, ModelViewsRenderInHeadlessChromium) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  ASSERT_EQ(result_->exit_code, 3) << result_->err;  // the "broken" method fails
   const fs::path o = *out_ / "out";
   // --models ifs (the default): the IFS run fused its mesh, the baseline did not.
   ASSERT_TRUE(fs::exists(o / "runs" / "7scenes-seq" / "ifs" / "mesh.ply"));
@@ -228,7 +230,7 @@ TEST(CompareJobs, RunsAtOnceGiveTheSameRowsAndTheTablesSaySo) {
     const fs::path o = out / ("j" + jobs);
     const CliResult r = run_ifs("compare " + q(data("7scenes-seq")) + " --last 39 --stride 2 --models none --plan " +
                                 q(plan) + " -j " + jobs + " --out " + q(o));
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_EQ(r.exit_code, 3) << r.err;  // the "broken" method fails
     j[k] = nlohmann::json::parse(slurp(o / "results.json"));
     const std::string md = slurp(o / "results.md");
     EXPECT_EQ(md.find("at a time") != std::string::npos, k == 1) << md;

@@ -178,7 +178,7 @@ TEST(G2o, WriteToUnwritablePathThrowsNamingTheFile) {
   try {
     write_g2o(path, sample_graph());
     FAIL() << "no exception";
-  } catch (const InputError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(e.path(), path);
     EXPECT_NE(std::string(e.what()).find("graph.g2o"), std::string::npos);
   }

@@ -160,10 +160,19 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
     "tracking_breaks": 1,
     "windows": 2
   },
+  "files": [
+    "trajectory.tum",
+    "keyframes.txt",
+    "frames.csv",
+    "windows.csv",
+    "matrix.csv",
+    "run.json"
+  ],
   "ground_truth_path_m": 7.42,
   "input": "/data/7scenes-seq",
   "kind": "7scenes",
   "longest_segment_fraction": 1.0,
+  "notes": [],
   "parameters": {
     "last": null,
     "ratio": 0.800000011920929,
@@ -430,6 +439,18 @@ TEST(RunRecordIo, GroundTruthGivesTheAteAndThePath) {
   evaluate_against_ground_truth(none, Trajectory{});
   EXPECT_FALSE(none.ate);
   EXPECT_FALSE(none.ground_truth_path_m);
+  // With the frames read on record: the path of their time span only (frames at 0.1-0.2 s:
+  // the ground truth's poses 1 and 2, from (1, 1, 0.5) to (2, 4, 1)).
+  RunRecord part;
+  part.trajectory = gt;
+  for (double t : {0.1, 0.2}) {
+    FrameRecord f;
+    f.timestamp_s = t;
+    part.frames.push_back(f);
+  }
+  evaluate_against_ground_truth(part, gt);
+  ASSERT_TRUE(part.ground_truth_path_m);
+  EXPECT_DOUBLE_EQ(*part.ground_truth_path_m, (Eigen::Vector3d(2, 4, 1) - Eigen::Vector3d(1, 1, 0.5)).norm());
 }
 
 TEST(RunRecordIo, RunJsonWithoutSchemaVersionReadsAsZero) {
@@ -528,14 +549,14 @@ TEST(RunRecordIo, AFailedWriteNamesTheFolderOrTheFile) {
   try {
     write_run_record((dir / "plain" / "run").string(), known_record());
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(e.path(), (dir / "plain" / "run").string());
   }
   fs::create_directories(dir / "out" / "frames.csv");  // a folder where the file should go
   try {
     write_run_record((dir / "out").string(), known_record());
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(e.path(), (dir / "out" / "frames.csv").string());
     EXPECT_EQ(e.message(), "cannot open for writing");
   }

@@ -63,7 +63,7 @@ TEST(MeshPly, WriteFailuresNameTheFile) {
   try {
     write_mesh_ply(missing, tetrahedron());
     FAIL() << "no throw";
-  } catch (const InputError& e) {
+  } catch (const OutputError& e) {
     EXPECT_EQ(e.path(), missing);
     EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
   }
@@ -74,7 +74,7 @@ TEST(MeshPly, WriteFailuresNameTheFile) {
     try {
       write_mesh_ply("/dev/full", big);
       FAIL() << "no throw";
-    } catch (const InputError& e) {
+    } catch (const OutputError& e) {
       EXPECT_EQ(e.path(), "/dev/full");
     }
   }
@@ -103,6 +103,12 @@ TEST(MeshPly, MalformedFilesThrowInputErrorNamingTheFile) {
       {"no_vertex", "ply\nformat binary_little_endian 1.0\nend_header\n"},
       {"double_x", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nproperty float y\n"
                    "property float z\nend_header\n" + std::string(16, '\0')},
+      // Found by the fuzz targets' replay (fuzz/regressions/g2o_ply/huge-count.ply): a count the
+      // file cannot hold was allocated first (std::bad_alloc), for vertices and for faces.
+      {"huge_vertex_count", "ply\nformat binary_little_endian 1.0\nelement vertex 4294967295\nproperty float x\n"
+                            "property float y\nproperty float z\nend_header\n" + std::string(36, '\0')},
+      {"huge_face_count", header.substr(0, header.find("element face")) + "element face 4294967295\n" +
+                              header.substr(header.find("property list")) + body},
   };
   for (const auto& [name, bytes] : cases) {
     const std::string path = (dir / (std::string(name) + ".ply")).string();

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// The exceptions ifs throws: InputError (bad data in a file) and InvalidArgument.
+// The exceptions ifs throws: InputError (bad data in a file), OutputError (a file that could not
+// be written) and InvalidArgument.
 #pragma once
 
 #include <cstddef>
@@ -36,6 +37,28 @@ class InputError : public std::runtime_error {
   std::string message_;
   std::size_t line_;
 };
+
+/// A file or folder that could not be written (no space, no permission, a path that is not a
+/// folder): what() reads "PATH: MESSAGE". Not InputError: nothing was wrong with the input (the
+/// CLI exits 1 for it, 2 for bad input).
+class OutputError : public std::runtime_error {
+ public:
+  OutputError(std::string path, std::string message)
+      : std::runtime_error(path + ": " + message), path_(std::move(path)), message_(std::move(message)) {}
+  const std::string& path() const noexcept { return path_; }
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  std::string path_;
+  std::string message_;
+};
+
+/// `text` as an error message quotes it: whole when short, else its first `max` characters and
+/// its length (a corrupt file's 10 MB field is not echoed back).
+inline std::string excerpt(const std::string& text, std::size_t max = 60) {
+  if (text.size() <= max) return text;
+  return text.substr(0, max) + "... (" + std::to_string(text.size()) + " characters)";
+}
 
 /// An argument outside its documented domain (a negative window, an empty list, ...).
 class InvalidArgument : public std::invalid_argument {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -19,6 +20,10 @@ namespace ifs {
 /// cannot be opened, a line that is not one index, or a list without any index.
 inline std::set<std::size_t> read_keyframe_list(const std::string& path) {
   if (path.empty()) throw InvalidArgument("--selector manual needs --keyframes FILE (frame indices)");
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw InputError(path, "not a regular file (a keyframe list is a text file)");  // /dev/zero would never end
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open keyframe list");
   std::set<std::size_t> out;
@@ -27,7 +32,7 @@ inline std::set<std::size_t> read_keyframe_list(const std::string& path) {
     std::istringstream ls(line);
     long long v;
     if (!(ls >> v) || v < 0 || !(ls >> std::ws).eof())
-      throw InputError(path, "expected one non-negative frame index per line, found '" + line + "'",
+      throw InputError(path, "expected one non-negative frame index per line, found '" + excerpt(line) + "'",
                        lines.line_number());
     out.insert(std::size_t(v));
   }

@@ -43,7 +43,7 @@ inline Pose read_matrix_rows(LineReader& lines, const std::string& name) {
       throw InputError(name, "expected 4 numbers in a pose matrix row, found " + std::to_string(f.size()), lineno);
     for (int c = 0; c < 4; ++c)
       if (!parse_double(f[std::size_t(c)], M(r, c)))
-        throw InputError(name, "not a number: '" + f[std::size_t(c)] + "'", lineno);
+        throw InputError(name, "not a number: '" + excerpt(f[std::size_t(c)]) + "'", lineno);
   }
   if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
     throw InputError(name, "last row of a pose matrix is not 0 0 0 1", lines.line_number());

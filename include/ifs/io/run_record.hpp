@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <ifs/core/camera.hpp>
 #include <ifs/core/trajectory.hpp>
 #include <ifs/mapping/pose_graph.hpp>
 #include <ifs/pipeline/records.hpp>
@@ -165,6 +166,10 @@ struct RunRecord {
   std::vector<TrackingBreak> breaks;
   std::optional<std::vector<MatrixRow>> matrix;  ///< --full-matrix (nullopt: no matrix.csv)
   std::size_t frames_read = 0;
+  /// The cameras the run assumed (run.json "intrinsics"; the colour one invalid when colour is
+  /// registered to depth); not read back.
+  std::optional<PinholeIntrinsics> depth_intrinsics, color_intrinsics;
+  std::vector<std::string> notes;  ///< the source's notes (FrameSource::notes); run.json "notes"; not read back
   std::size_t map_points = 0;  ///< 0 without a map
   StageTimes stages;           ///< stage times, registrations, backtracks
   double total_s = 0.0;
@@ -178,6 +183,12 @@ struct RunRecord {
   std::optional<BackendSummary> backend;
   std::optional<PoseGraph> graph;              ///< written as graph.g2o; not read back
   std::optional<ModelSummary> model;           ///< the mesh model (mesh.ply is written by the caller)
+  /// Files of the folder the caller wrote besides write_run_record's own (map.ply, mesh.ply):
+  /// run.json's "files" lists them with the record's, and write_run_record clears the files of
+  /// ifs's names (run_output_names) that neither wrote.
+  std::vector<std::string> extra_files;
+  /// As read: run.json's "files" (empty for a record from before the list).
+  std::vector<std::string> files;
 
   // ---- derived: write_run_record writes summarize_run(record), whatever this holds;
   // read_run_record reads it from run.json as written.
@@ -185,10 +196,16 @@ struct RunRecord {
   int schema_version = kRunSchemaVersion;  ///< as read (0: before the schema); written: kRunSchemaVersion
 };
 
+/// Every file name `ifs run` may write into its folder (trajectory.tum, ..., map.ply, mesh.ply,
+/// run.json): the files write_run_record clears when this run did not write them, so that a
+/// reused folder holds no output of an earlier, different run. Never other files.
+const std::vector<std::string>& run_output_names();
+
 /// Segments (frames each spans), counts, longest_segment_fraction and fps from the raw fields.
 RunSummary summarize_run(const RunRecord& rec);
 
-/// With a non-empty ground truth: ground_truth_path_m, and the ATE of the trajectory (TUM
+/// With a non-empty ground truth: ground_truth_path_m (over the time span of the frames read,
+/// rec.frames, when there are any), and the ATE of the trajectory (TUM
 /// association within 0.02 s, SE(3)) when at least 3 keyframes associate (and of the odometry,
 /// backend->odometry_ate, when the record has both). Nothing otherwise.
 void evaluate_against_ground_truth(RunRecord& rec, const Trajectory& gt);

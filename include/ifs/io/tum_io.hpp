@@ -64,7 +64,7 @@ inline Trajectory read_tum(std::istream& in, const std::string& name) {
     double v[8];
     for (int i = 0; i < 8; ++i)
       if (!detail::parse_double(f[i], v[i]))
-        throw InputError(name, "field " + std::to_string(i + 1) + " is not a number: '" + f[i] + "'", lineno);
+        throw InputError(name, "field " + std::to_string(i + 1) + " is not a number: '" + excerpt(f[i]) + "'", lineno);
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (!(q.norm() > 1e-6)) throw InputError(name, "quaternion has zero norm", lineno);
     if (v[0] < last_t) throw InputError(name, "timestamp goes backwards", lineno);
@@ -94,12 +94,13 @@ inline void write_tum(std::ostream& out, const Trajectory& traj) {
   }
 }
 
-/// Writes a TUM trajectory file. Throws InputError when the file cannot be written.
+/// Writes a TUM trajectory file. Throws OutputError when the file cannot be written.
 inline void write_tum(const std::string& path, const Trajectory& traj) {
   std::ofstream out(path);
-  if (!out) throw InputError(path, "cannot open for writing");
+  if (!out) throw OutputError(path, "cannot open for writing");
   write_tum(out, traj);
-  if (!out) throw InputError(path, "write failed");
+  out.flush();  // (a full disk shows at the flush, not at the last <<)
+  if (!out) throw OutputError(path, "write failed");
 }
 
 }  // namespace ifs

@@ -49,13 +49,13 @@ inline std::vector<TumListEntry> parse_tum_list(std::istream& in, const std::str
       continue;
     }
     header_allowed = false;
-    if (!numeric) throw InputError(name, "timestamp is not a number: '" + f[0] + "'", lineno);
+    if (!numeric) throw InputError(name, "timestamp is not a number: '" + excerpt(f[0]) + "'", lineno);
     if (f.size() == 1) throw InputError(name, "line has a timestamp but no image path", lineno);
     if (f.size() != 2)
       throw InputError(name, "expected 2 fields 'timestamp path', found " + std::to_string(f.size()), lineno);
     if (!out.empty() && !(t > out.back().timestamp_s))
       throw InputError(name,
-                       "timestamp " + f[0] + " is not after the previous one (line " +
+                       "timestamp " + excerpt(f[0]) + " is not after the previous one (line " +
                            std::to_string(out.back().line) + ")",
                        lineno);
     out.push_back({t, f[1], lineno});

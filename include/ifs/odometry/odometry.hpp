@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <ifs/core/camera.hpp>
 #include <ifs/core/trajectory.hpp>
 #include <ifs/mapping/keyframe_graph.hpp>
 #include <ifs/mapping/pose_graph.hpp>
@@ -98,6 +99,9 @@ struct OdometryRun {
   double decode_s = 0.0;                   ///< reading and decoding frames
   double total_s = 0.0;
   std::size_t frames_read = 0;
+  /// Of the first frame read: the depth camera's, and the colour camera's where colour is not
+  /// registered to depth (invalid otherwise). What the run assumed, default or given.
+  PinholeIntrinsics depth_intrinsics, color_intrinsics;
 };
 
 /// Runs the pipeline of `config` over every frame of `source`.

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 #include <utility>
 
 #include <ifs/core/error.hpp>
@@ -45,6 +46,10 @@ class FrameSource {
   virtual std::string kind() const = 0;
   /// Nominal frame rate [Hz], 0 when unknown.
   virtual double fps() const { return 0.0; }
+  /// What the source assumed or left out that its user should know, one sentence each: default
+  /// intrinsics taken, frames dropped, gaps in the numbering. The CLI prints them ("ifs: note:")
+  /// and run.json records them.
+  virtual std::vector<std::string> notes() const { return {}; }
 };
 
 /// A source that forwards to another one it owns. Decorators derive from it.
@@ -58,6 +63,7 @@ class SourceDecorator : public FrameSource {
   const Trajectory* ground_truth() const override { return inner_->ground_truth(); }
   std::string kind() const override { return inner_->kind(); }
   double fps() const override { return inner_->fps(); }
+  std::vector<std::string> notes() const override { return inner_->notes(); }
   FrameSource& inner() noexcept { return *inner_; }
   const FrameSource& inner() const noexcept { return *inner_; }
 

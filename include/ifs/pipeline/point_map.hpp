@@ -57,7 +57,7 @@ class VoxelMap {
   /// Writes a binary little-endian PLY (x y z float, red green blue uchar).
   void write_ply(const std::string& path) const {
     std::ofstream out(path, std::ios::binary);
-    if (!out) throw InputError(path, "cannot open for writing");
+    if (!out) throw OutputError(path, "cannot open for writing");
     out << "ply\nformat binary_little_endian 1.0\ncomment written by ifs\nelement vertex " << cells_.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n"
            "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
@@ -70,7 +70,8 @@ class VoxelMap {
       out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);  // x86/ARM little-endian hosts
       out.write(reinterpret_cast<const char*>(col), sizeof col);
     }
-    if (!out) throw InputError(path, "write failed");
+    out.flush();
+    if (!out) throw OutputError(path, "write failed");
   }
 
  private:
