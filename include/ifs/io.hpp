@@ -4,6 +4,7 @@
 // Complete: the ctest headers.umbrellas_complete fails when a header of include/ifs/io/ is missing here.
 #pragma once
 
+#include <ifs/io/atomic_write.hpp>
 #include <ifs/io/g2o.hpp>
 #include <ifs/io/keyframe_list.hpp>
 #include <ifs/io/line_reader.hpp>

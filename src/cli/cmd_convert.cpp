@@ -16,6 +16,7 @@
 #include "checks.hpp"
 #include "commands.hpp"
 #include "source_options.hpp"
+#include "subprocess.hpp"
 
 namespace ifs::cli {
 
@@ -44,7 +45,21 @@ void run_convert(const ConvertArgs& a) {
   OniWriteOptions wo;
   wo.jpeg_quality = a.jpeg_quality;
   wo.compress_depth = !a.raw_depth;
-  const std::size_t n = write_oni(*src, a.output, wo, [&](std::size_t i, std::optional<std::size_t>) { progress.update(i); });
+  // SIGINT / SIGTERM stop the conversion at the next frame: write_oni removes its .partial files
+  // and the target is not touched.
+  const InterruptGuard guard;
+  std::size_t n = 0, done = 0;
+  try {
+    n = write_oni(*src, a.output, wo, [&](std::size_t i, std::optional<std::size_t>) {
+      done = i;
+      if (const int s = InterruptGuard::caught()) throw Interrupted{s};
+      progress.update(i);
+    });
+  } catch (const Interrupted& i) {
+    progress.finish();
+    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + " after " + std::to_string(done) +
+                                            " frames: " + a.output + " not written");
+  }
   progress.finish();
   std::printf("wrote %zu frames to %s (intrinsics and color registration in %s.json)\n", n, a.output.c_str(),
               a.output.c_str());

@@ -2,7 +2,11 @@
 // Copyright (c) 2026 The ifs authors
 // `ifs demo`: the canine hallway trials (or the user's recordings), IFS and the baselines on
 // each, and the report.
+#include <signal.h>
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <stdexcept>
 #include <filesystem>
@@ -32,12 +36,21 @@ struct DemoArgs {
   std::vector<std::string> selectors = {"ifs", "consecutive", "sharpness"};
 };
 
-// Runs this ifs with `args` (stdout and stderr go through); a failure stops the demo.
+// Runs this ifs with `args` (stdout and stderr go through); a failure stops the demo, and so
+// does SIGINT / SIGTERM, passed on to the step (a compare stops its runs in turn).
 void run_step(const std::vector<std::string>& args) {
-  if (!run_self(args).succeeded()) {
-    std::string cmd = "ifs";
-    for (const auto& a : args) cmd += " " + a;
-    throw std::runtime_error("ifs demo: '" + cmd + "' failed");
+  std::string cmd = "ifs";
+  for (const auto& a : args) cmd += " " + a;
+  const InterruptGuard guard;
+  const pid_t pid = spawn_self(args);
+  try {
+    if (!wait_child(pid).succeeded()) throw std::runtime_error("ifs demo: '" + cmd + "' failed");
+  } catch (const Interrupted& i) {
+    ::kill(pid, i.signal);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + " during '" + cmd + "'");
   }
 }
 

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <ifs/core/error.hpp>
+#include <ifs/io/atomic_write.hpp>
 #include <ifs/io/mesh_ply.hpp>
 #include <ifs/io/run_record.hpp>
 #include <ifs/odometry/odometry.hpp>
@@ -18,6 +19,7 @@
 #include "checks.hpp"
 #include "commands.hpp"
 #include "source_options.hpp"
+#include "subprocess.hpp"
 
 namespace ifs::cli {
 
@@ -88,13 +90,14 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
     rec.backend = s;
   }
   if (const Trajectory* gt = src.ground_truth(); gt && !gt->empty()) evaluate_against_ground_truth(rec, *gt);
-  if (run.map) {
-    run.map->write_ply((fs::path(a.out_dir) / "map.ply").string());
-    rec.extra_files.push_back("map.ply");
-  }
+  // The models through NAME.partial renamed into place, as the record's files.
+  auto write_model = [&](const char* name, const auto& write) {
+    write_then_rename(fs::path(a.out_dir) / name, write);
+    rec.extra_files.push_back(name);
+  };
+  if (run.map) write_model("map.ply", [&](const std::string& p) { run.map->write_ply(p); });
   if (run.mesh && run.mesh_stats) {
-    write_mesh_ply((fs::path(a.out_dir) / "mesh.ply").string(), *run.mesh);
-    rec.extra_files.push_back("mesh.ply");
+    write_model("mesh.ply", [&](const std::string& p) { write_mesh_ply(p, *run.mesh); });
     const auto& m = *run.mesh_stats;
     rec.model = ModelSummary{"mesh", m.voxel_m, m.truncation_m, m.keyframes, run.mesh->vertices.size(),
                              run.mesh->triangles.size(), m.blocks, m.memory_bytes, m.integrate_s, m.extract_s};
@@ -129,13 +132,35 @@ void run_run(const RunArgs& a) {
   std::error_code ec;
   fs::create_directories(a.out_dir, ec);
   if (ec || !fs::is_directory(a.out_dir)) throw OutputError(a.out_dir, "cannot create output folder");
+  // run.json is written last: it marks a finished run. An earlier run's goes now, so that a run
+  // stopped from here on (a signal, an error) leaves a folder that does not look finished.
+  const fs::path marker = fs::path(a.out_dir) / "run.json";
+  if (fs::is_regular_file(fs::symlink_status(marker, ec)) && !fs::remove(marker, ec))
+    throw OutputError(marker.string(), "cannot remove the run.json of an earlier run");
+  // SIGINT / SIGTERM stop the odometry at the next frame; nothing is written then (every output
+  // goes through NAME.partial renamed into place, so none is ever half-written).
+  const InterruptGuard guard;
   Progress progress("odometry", src->size());
   OdometryCallbacks cb;
-  cb.progress = [&](std::size_t done, std::optional<std::size_t>) { progress.update(done); };
-  const OdometryRun rec = run_odometry(*src, a.config, cb);
+  std::size_t frames = 0;
+  cb.progress = [&](std::size_t done, std::optional<std::size_t>) {
+    frames = done;
+    if (const int s = InterruptGuard::caught()) throw Interrupted{s};
+    progress.update(done);
+  };
+  std::optional<OdometryRun> rec;
+  try {
+    rec.emplace(run_odometry(*src, a.config, cb));
+  } catch (const Interrupted& i) {
+    progress.finish();
+    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + " after " + std::to_string(frames) +
+                                            " frames: nothing written to " + a.out_dir);
+  }
   progress.finish();
-  write_outputs(a, rec, *src);
-  if (rec.keyframes.empty()) throw InputError(a.input, "no frame could start a trajectory (too few features with depth)");
+  write_outputs(a, *rec, *src);
+  if (const int s = InterruptGuard::caught())
+    throw CommandFailed(128 + s, signal_name(s) + " arrived while the outputs were written: they were finished first");
+  if (rec->keyframes.empty()) throw InputError(a.input, "no frame could start a trajectory (too few features with depth)");
 }
 
 // Options given that the run would not use: an error (a silently ignored option is a run the

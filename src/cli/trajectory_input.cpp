@@ -3,6 +3,7 @@
 #include "trajectory_input.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <regex>
@@ -34,6 +35,19 @@ Trajectory read_7scenes_poses(const std::string& folder, double fps) {
   return t;
 }
 
+// A trajectory whose poses repeat a timestamp is refused: the evaluation would pair both poses
+// (doubling the pairs and lowering the RPE) or silently keep one of two conflicting ones.
+Trajectory unique_stamps(Trajectory t, const std::string& path) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i].timestamp_s == t[i - 1].timestamp_s) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%.6f", t[i].timestamp_s);
+      throw InputError(path, std::string("timestamp ") + b + " appears twice (poses " + std::to_string(i) + " and " +
+                                 std::to_string(i + 1) + "): each pose needs its own");
+    }
+  return t;
+}
+
 }  // namespace
 
 Trajectory read_ground_truth(const std::string& path, double fps) {
@@ -42,13 +56,13 @@ Trajectory read_ground_truth(const std::string& path, double fps) {
   if (fs::is_directory(path, ec)) return read_7scenes_poses(path, fps);
   if (!fs::exists(path, ec)) throw InputError(path, "no such file or folder");
   if (fs::path(path).extension() == ".log") return read_redwood_log(path, fps);
-  return read_tum(path);
+  return unique_stamps(read_tum(path), path);
 }
 
 Trajectory read_estimate(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "no such file");
-  return read_tum(path);
+  return unique_stamps(read_tum(path), path);
 }
 
 }  // namespace ifs::cli

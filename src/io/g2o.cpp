@@ -203,6 +203,7 @@ PoseGraph read_g2o(const std::string& path) {
       }
       continue;
     }
+    if (f.size() == 0) f.fail("a line of separators only (expected a record)");  // (fuzzing found f[0] read here)
     if (f[0] == kVertexTag) {
       f.expect(9, kVertexTag);
       const long long id = f.integer(1);

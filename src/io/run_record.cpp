@@ -24,6 +24,7 @@
 
 #include <ifs/core/error.hpp>
 #include <ifs/eval/alignment.hpp>
+#include <ifs/io/atomic_write.hpp>
 #include <ifs/io/line_reader.hpp>
 #include <ifs/io/tum_io.hpp>
 
@@ -44,13 +45,16 @@ constexpr const char* kLoopsHeader = "from,to,source,score,inliers,overlap,accep
 
 // ---- writing ---------------------------------------------------------------------------
 
-/// Writes one file: opened, filled by `body`, flushed and checked.
+/// Writes one file: opened, filled by `body`, flushed and checked; through FILE.partial renamed
+/// into place (write_then_rename), so that an interrupted run leaves no half-written FILE.
 void write_file(const fs::path& file, const std::function<void(std::ostream&)>& body) {
-  std::ofstream out(file);
-  if (!out) throw OutputError(file.string(), "cannot open for writing");
-  body(out);
-  out.flush();
-  if (!out) throw OutputError(file.string(), "write failed");
+  write_then_rename(file, [&](const std::string& path) {
+    std::ofstream out(path);
+    if (!out) throw OutputError(file.string(), "cannot open for writing");
+    body(out);
+    out.flush();
+    if (!out) throw OutputError(file.string(), "write failed");
+  });
 }
 
 void write_keyframes(std::ostream& out, const std::vector<KeyframeRow>& rows) {
@@ -673,7 +677,7 @@ void write_run_record(const std::string& dir_name, const RunRecord& rec) {
             << ',' << l.overlap << ',' << int(l.accepted) << ',' << int(l.join) << ',' << int(l.removed) << ','
             << l.reason << '\n';
     });
-  if (rec.graph) write_g2o((dir / "graph.g2o").string(), *rec.graph);
+  if (rec.graph) write_then_rename(dir / "graph.g2o", [&](const std::string& path) { write_g2o(path, *rec.graph); });
   write_file(dir / "run.json", [&](std::ostream& out) { out << run_json; });
   // Outputs of an earlier run that this one did not write (map.ply after --no-map, matrix.csv
   // without --full-matrix): files of ifs's own names only, never folders or other files.

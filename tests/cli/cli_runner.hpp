@@ -3,6 +3,7 @@
 // Runs the ifs binary for CLI tests and captures its exit code, stdout and stderr.
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "test_data.hpp"
 
@@ -48,6 +50,37 @@ inline CliResult run_ifs(const std::string& args, int timeout_s = 600, const std
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+/// Starts `ifs ARGS...` without waiting (stderr to `err`, stdout to /dev/null): its process id.
+inline pid_t spawn_ifs(const std::vector<std::string>& args, const std::filesystem::path& err) {
+  std::vector<std::string> store = args;
+  std::vector<char*> argv;
+  std::string cli = IFS_CLI_PATH;
+  argv.push_back(cli.data());
+  for (auto& s : store) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!std::freopen(err.c_str(), "w", stderr) || !std::freopen("/dev/null", "w", stdout)) _exit(126);
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+/// Waits up to `timeout_s` for `pid` to end: its exit status (128 + signal when killed), or -1
+/// when it is still running then (it is killed).
+inline int wait_for_exit(pid_t pid, double timeout_s) {
+  int status = 0;
+  for (int i = 0; i < int(timeout_s * 20); ++i) {
+    const pid_t got = ::waitpid(pid, &status, WNOHANG);
+    if (got == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    ::usleep(50000);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
 }
 
 /// Single-quotes a path for the shell.

@@ -101,32 +101,18 @@ int processes_mentioning(const std::string& needle) {
 TEST(CompareSignals, SigtermStopsTheRunsAndSaysWhatWasInterrupted) {
   const std::filesystem::path out = scratch("compare-sigterm");
   const std::filesystem::path o = out / "o", err = out / "compare.err";
-  const std::string input = data("7scenes-seq").string(), cli = IFS_CLI_PATH, outs = o.string();
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    std::freopen(err.c_str(), "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    ::execl(cli.c_str(), "ifs", "compare", input.c_str(), "--selectors", "ifs,consecutive", "--models", "none", "--out",
-            outs.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const std::string outs = o.string();
+  const pid_t pid = spawn_ifs({"compare", data("7scenes-seq").string(), "--selectors", "ifs,consecutive", "--models", "none",
+                               "--out", outs},
+                              err);
+  ASSERT_GT(pid, 0);
   const auto started = std::filesystem::path(o / "runs" / "7scenes-seq" / "ifs" / "run.err");
   for (int i = 0; i < 600 && !std::filesystem::exists(started); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_TRUE(std::filesystem::exists(started)) << "the first run never started";
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_GE(processes_mentioning(outs), 2) << "compare and its run";
   ::kill(pid, SIGTERM);
-  int status = 0;
-  pid_t got = 0;
-  for (int i = 0; i < 600 && got == 0; ++i) {
-    got = ::waitpid(pid, &status, WNOHANG);
-    if (got == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  if (got == 0) ::kill(pid, SIGKILL);
-  ASSERT_EQ(got, pid) << "compare did not end within 30 s of SIGTERM";
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_EQ(wait_for_exit(pid, 30), 128 + SIGTERM) << "compare did not end as interrupted within 30 s of SIGTERM";
   const std::string e = slurp(err);
   EXPECT_NE(e.find("ifs: error: interrupted by SIGTERM: 1 run(s) stopped (7scenes-seq / ifs), 1 not started"),
             std::string::npos)

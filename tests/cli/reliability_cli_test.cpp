@@ -78,6 +78,12 @@ TEST(ArgumentErrors, EvalRefusesANegativeAssociationWindow) {
   const std::string gt = q(t / "freiburg1_xyz-groundtruth.txt");
   expect_usage_error("eval ape " + gt + " " + gt + " --max-diff -1", "--max-diff");
   expect_usage_error("eval ape " + gt + " " + gt + " --fps 0", "--fps");
+  // Duplicated stamps (the TUM list reader refuses them; eval took them): the estimate's doubled
+  // the pairs, the ground truth's conflicting ones were silently dropped.
+  const fs::path dir = scratch("eval-duplicates");
+  std::ofstream(dir / "dup.txt") << "1.0 0 0 0 0 0 0 1\n1.0 0.1 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 1\n";
+  expect_usage_error("eval ape " + gt + " " + q(dir / "dup.txt"), "dup.txt: timestamp 1.000000 appears twice");
+  expect_usage_error("eval rpe " + q(dir / "dup.txt") + " " + gt, "dup.txt: timestamp 1.000000 appears twice");
 }
 
 TEST(ArgumentErrors, ARangeThatSelectsNoFrameIsAnError) {
@@ -232,6 +238,56 @@ TEST(RunContext, TheGroundTruthPathIsThatOfTheFramesUsedAndAMissingAteIsSaid) {
   const CliResult two = run_ifs("run " + q(data("7scenes-seq")) + " --last 1 --no-map --no-backend --out " + q(out / "t"), 300);
   ASSERT_EQ(two.exit_code, 0) << two.err;
   EXPECT_NE(two.out.find("ATE not computed: fewer than 3 keyframes"), std::string::npos) << two.out;
+}
+
+}  // namespace
+}  // namespace ifs::test
+
+namespace ifs::test {
+namespace {
+
+// Files under `dir` whose name ends in ".partial".
+int partial_files(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    n += e.path().string().size() > 8 && e.path().string().rfind(".partial") == e.path().string().size() - 8;
+  return n;
+}
+
+// Interrupt safety: SIGINT or SIGTERM during `ifs run` stops it at the next frame, writes
+// nothing, and leaves no run.json (an earlier run's is removed when the run starts: run.json
+// marks a finished run), no .partial file, and exits 128 + the signal naming it.
+TEST(Interrupts, RunStopsWritesNothingAndLeavesNoMarkOfAFinishedRun) {
+  const fs::path out = scratch("interrupt-run");
+  ASSERT_EQ(run_ifs("run " + q(data("7scenes-seq")) + " --last 19 --no-map --quiet --out " + q(out / "o")).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out / "o" / "run.json"));
+  for (int sig : {SIGINT, SIGTERM}) {
+    const pid_t pid = spawn_ifs({"run", data("7scenes-seq").string(), "--no-map", "--out", (out / "o").string()}, out / "err");
+    ASSERT_GT(pid, 0);
+    ::usleep(1500000);  // well into the 1000 frames (about 6 s), before the outputs
+    ::kill(pid, sig);
+    EXPECT_EQ(wait_for_exit(pid, 30), 128 + sig);
+    const std::string e = slurp(out / "err");
+    EXPECT_NE(e.find(std::string("ifs: error: interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + " after "),
+              std::string::npos)
+        << e;
+    EXPECT_FALSE(fs::exists(out / "o" / "run.json")) << "an interrupted run looks finished";
+    EXPECT_EQ(partial_files(out), 0);
+  }
+}
+
+TEST(Interrupts, ConvertLeavesNeitherTheTargetNorItsPartialFile) {
+  const fs::path out = scratch("interrupt-convert");
+  const pid_t pid = spawn_ifs({"convert", data("7scenes-seq").string(), (out / "x.oni").string()}, out / "err");
+  ASSERT_GT(pid, 0);
+  ::usleep(1500000);
+  ::kill(pid, SIGTERM);
+  const int code = wait_for_exit(pid, 30);
+  if (code == 0) GTEST_SKIP() << "the conversion finished within 1.5 s";
+  EXPECT_EQ(code, 128 + SIGTERM) << slurp(out / "err");
+  EXPECT_NE(slurp(out / "err").find("interrupted by SIGTERM after"), std::string::npos) << slurp(out / "err");
+  EXPECT_FALSE(fs::exists(out / "x.oni"));
+  EXPECT_EQ(partial_files(out), 0);
 }
 
 }  // namespace

@@ -558,7 +558,7 @@ TEST(RunRecordIo, AFailedWriteNamesTheFolderOrTheFile) {
     FAIL() << "no error";
   } catch (const OutputError& e) {
     EXPECT_EQ(e.path(), (dir / "out" / "frames.csv").string());
-    EXPECT_EQ(e.message(), "cannot open for writing");
+    EXPECT_EQ(e.message(), "is a folder, not a file");
   }
   RunRecord bad = known_record();
   bad.parameters_json = "[1, 2]";

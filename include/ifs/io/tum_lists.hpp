@@ -42,6 +42,7 @@ inline std::vector<TumListEntry> parse_tum_list(std::istream& in, const std::str
   for (std::string line; lines.next(line);) {
     const std::size_t lineno = lines.line_number();
     const std::vector<std::string> f = detail::split_fields(line);
+    if (f.empty()) throw InputError(name, "a line of separators only (expected 'timestamp path')", lineno);
     double t = 0.0;
     const bool numeric = detail::parse_double(f[0], t);
     if (!numeric && header_allowed) {
