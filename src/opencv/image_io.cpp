@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "jpeg_decoder.hpp"
 #include "png_decoder.hpp"
 
 #include <ifs/core/error.hpp>
@@ -125,6 +126,10 @@ cv::Mat decode(const std::string& path) {
   if (is_png(bytes)) {  // the kinds RGB-D data sets use, faster than OpenCV's libpng
     cv::Mat png = detail::decode_png(bytes, path);
     if (!png.empty()) return png;
+  }
+  if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {  // its errors name the file
+    cv::Mat jpeg = detail::decode_jpeg(bytes, path);
+    if (!jpeg.empty()) return jpeg;
   }
   cv::Mat m;
   try {
