@@ -54,8 +54,11 @@ CLI::Validator number_check(double lo, bool lo_open, double hi, const std::strin
 }  // namespace
 
 CLI::Validator in_range(double lo, double hi) { return number_check(lo, false, hi, "[" + g(lo) + ", " + g(hi) + "]"); }
-CLI::Validator positive(double hi) { return number_check(0.0, true, hi, "POSITIVE"); }
-CLI::Validator non_negative(double hi) { return number_check(0.0, false, hi, "NONNEGATIVE"); }
+// The help's type column: the range where it is bounded above, else the sign alone.
+CLI::Validator positive(double hi) { return number_check(0.0, true, hi, hi < 1e300 ? "(0, " + g(hi) + "]" : "POSITIVE"); }
+CLI::Validator non_negative(double hi) {
+  return number_check(0.0, false, hi, hi < 1e300 ? "[0, " + g(hi) + "]" : "NONNEGATIVE");
+}
 
 CLI::Validator whole(double lo, double hi) {
   return CLI::Validator(
