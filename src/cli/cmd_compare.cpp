@@ -2,12 +2,10 @@
 // Copyright (c) 2026 The ifs authors
 // `ifs compare INPUT... --out DIR`: the same recorded input for every method, each run in a
 // process of its own; accuracy, robustness, time, CPU load and memory in tables and a report.
-#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -216,17 +214,11 @@ void run_children(std::vector<RunRow>& rows, const std::vector<std::vector<std::
     // Pass the signal on to the runs still going, wait for them, and say what was stopped.
     std::string stopped;
     for (const auto& [pid, row] : running) {
-      ::kill(pid, i.signal);
+      stop_child(pid, i.signal);
       stopped += (stopped.empty() ? "" : ", ") + rows[row.first].input_name + " / " + rows[row.first].method;
     }
-    for (const auto& [pid, row] : running) {
-      int status = 0;
-      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-      }
-    }
-    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + ": " + std::to_string(running.size()) +
-                                            " run(s) stopped (" + stopped + "), " + std::to_string(rows.size() - next) +
-                                            " not started; the tables were not written");
+    throw interrupted_by(i.signal, ": " + std::to_string(running.size()) + " run(s) stopped (" + stopped + "), " +
+                                       std::to_string(rows.size() - next) + " not started; the tables were not written");
   }
 }
 
@@ -573,16 +565,19 @@ std::vector<std::string> input_labels(const std::vector<std::string>& inputs) {
 void run_compare(const CompareArgs& a) {
   if (a.inputs.empty()) throw InvalidArgument("ifs compare needs at least one INPUT");
   const std::vector<Method> methods = methods_of(a);
+  // `base` then the `ifs run` options of method `m`: the source's, --run-option's, its own.
+  const std::vector<std::string> source = source_args(a.source);
+  auto with_options = [&](std::vector<std::string> base, const Method& m) {
+    for (const auto* list : {&source, &a.run_options, &m.args}) base.insert(base.end(), list->begin(), list->end());
+    return base;
+  };
   // Every method's `ifs run` arguments checked before anything runs: a typo in --selectors,
   // --features, --run-option or the plan is a usage error, not a table of failed runs.
   {
     std::set<std::string> names;
     for (const auto& m : methods) {
       if (!names.insert(m.name).second) throw InvalidArgument("method '" + m.name + "' is named twice");
-      std::vector<std::string> args = {a.inputs.front(), "--out", a.out_dir};
-      for (const auto& x : source_args(a.source)) args.push_back(x);
-      for (const auto& x : a.run_options) args.push_back(x);
-      for (const auto& x : m.args) args.push_back(x);
+      const std::vector<std::string> args = with_options({a.inputs.front(), "--out", a.out_dir}, m);
       try {
         check_run_arguments(args);
       } catch (const InvalidArgument& e) {
@@ -614,10 +609,7 @@ void run_compare(const CompareArgs& a) {
       r.method = m.name;
       r.dir = dir / "runs" / safe_name(in_name) / safe_name(m.name);
       fs::create_directories(r.dir);
-      std::vector<std::string> args = {"run", in, "--out", r.dir.string(), "--quiet"};
-      for (const auto& x : source_args(a.source)) args.push_back(x);
-      for (const auto& x : a.run_options) args.push_back(x);
-      for (const auto& x : m.args) args.push_back(x);
+      std::vector<std::string> args = with_options({"run", in, "--out", r.dir.string(), "--quiet"}, m);
       if (!fuses_model(a.models, args)) args.push_back("--no-map");
       rows.push_back(std::move(r));
       child_args.push_back(std::move(args));

@@ -52,13 +52,12 @@ void run_convert(const ConvertArgs& a) {
   try {
     n = write_oni(*src, a.output, wo, [&](std::size_t i, std::optional<std::size_t>) {
       done = i;
-      if (const int s = InterruptGuard::caught()) throw Interrupted{s};
+      InterruptGuard::throw_if_caught();
       progress.update(i);
     });
   } catch (const Interrupted& i) {
     progress.finish();
-    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + " after " + std::to_string(done) +
-                                            " frames: " + a.output + " not written");
+    throw interrupted_by(i.signal, " after " + std::to_string(done) + " frames: " + a.output + " not written");
   }
   progress.finish();
   std::printf("wrote %zu frames to %s (intrinsics and color registration in %s.json)\n", n, a.output.c_str(),

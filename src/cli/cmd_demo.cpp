@@ -2,11 +2,7 @@
 // Copyright (c) 2026 The ifs authors
 // `ifs demo`: the canine hallway trials (or the user's recordings), IFS and the baselines on
 // each, and the report.
-#include <signal.h>
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 #include <stdexcept>
 #include <filesystem>
@@ -46,11 +42,8 @@ void run_step(const std::vector<std::string>& args) {
   try {
     if (!wait_child(pid).succeeded()) throw std::runtime_error("ifs demo: '" + cmd + "' failed");
   } catch (const Interrupted& i) {
-    ::kill(pid, i.signal);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + " during '" + cmd + "'");
+    stop_child(pid, i.signal);
+    throw interrupted_by(i.signal, " during '" + cmd + "'");
   }
 }
 

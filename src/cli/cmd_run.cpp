@@ -145,7 +145,7 @@ void run_run(const RunArgs& a) {
   std::size_t frames = 0;
   cb.progress = [&](std::size_t done, std::optional<std::size_t>) {
     frames = done;
-    if (const int s = InterruptGuard::caught()) throw Interrupted{s};
+    InterruptGuard::throw_if_caught();
     progress.update(done);
   };
   std::optional<OdometryRun> rec;
@@ -153,8 +153,7 @@ void run_run(const RunArgs& a) {
     rec.emplace(run_odometry(*src, a.config, cb));
   } catch (const Interrupted& i) {
     progress.finish();
-    throw CommandFailed(128 + i.signal, "interrupted by " + signal_name(i.signal) + " after " + std::to_string(frames) +
-                                            " frames: nothing written to " + a.out_dir);
+    throw interrupted_by(i.signal, " after " + std::to_string(frames) + " frames: nothing written to " + a.out_dir);
   }
   progress.finish();
   write_outputs(a, *rec, *src);

@@ -58,6 +58,21 @@ InterruptGuard::~InterruptGuard() {
 
 int InterruptGuard::caught() { return g_caught; }
 
+void InterruptGuard::throw_if_caught() {
+  if (const int s = g_caught) throw Interrupted{s};
+}
+
+void stop_child(pid_t pid, int signal) {
+  ::kill(pid, signal);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+CommandFailed interrupted_by(int signal, const std::string& what) {
+  return CommandFailed(128 + signal, "interrupted by " + signal_name(signal) + what);
+}
+
 std::string signal_name(int signal) {
   if (signal == SIGINT) return "SIGINT";
   if (signal == SIGTERM) return "SIGTERM";
@@ -68,7 +83,7 @@ ChildResult wait_child(pid_t pid, pid_t* which) {
   ChildResult r;
   pid_t got = -1;
   for (;;) {
-    if (const int s = InterruptGuard::caught()) throw Interrupted{s};
+    InterruptGuard::throw_if_caught();
     got = ::wait4(pid, &r.status, 0, &r.usage);
     if (got >= 0 || errno != EINTR) break;
   }

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "commands.hpp"
+
 namespace ifs::cli {
 
 struct ChildResult {
@@ -48,6 +50,8 @@ class InterruptGuard {
   InterruptGuard& operator=(const InterruptGuard&) = delete;
   /// The signal caught, 0 for none.
   static int caught();
+  /// Throws Interrupted when a signal was caught: for loops that check between steps.
+  static void throw_if_caught();
 
  private:
   struct sigaction old_int_ {}, old_term_{};
@@ -55,5 +59,12 @@ class InterruptGuard {
 
 /// The signal's name ("SIGTERM"), or its number.
 std::string signal_name(int signal);
+
+/// Sends `signal` to the child `pid` and waits for it to end.
+void stop_child(pid_t pid, int signal);
+
+/// The error a command ends with when `signal` stopped it: exit 128 + the signal, the message
+/// "interrupted by SIGNAME" followed by `what` (" after 120 frames: nothing written").
+CommandFailed interrupted_by(int signal, const std::string& what);
 
 }  // namespace ifs::cli

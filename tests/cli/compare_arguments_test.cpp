@@ -75,12 +75,6 @@ TEST(CompareArguments, InputsOfTheSameFolderNameKeepTheirOwnRunsAndLabels) {
   EXPECT_NE(md.find("| fire/seq-01 | consecutive |"), std::string::npos) << md;
 }
 
-}  // namespace
-}  // namespace ifs::test
-
-namespace ifs::test {
-namespace {
-
 // Processes whose command line mentions `needle` (other than this one).
 int processes_mentioning(const std::string& needle) {
   int n = 0;

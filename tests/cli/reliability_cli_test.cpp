@@ -196,12 +196,6 @@ TEST(HostileInputs, DevicesFifosFoldersAndLoopsAreNamedForWhatTheyAre) {
   expect_usage_error("info " + q(huge), "timestamp is not a number");  // and under 400 characters
 }
 
-}  // namespace
-}  // namespace ifs::test
-
-namespace ifs::test {
-namespace {
-
 // Defect 9: the ground-truth path is that of the frames used (the whole sequence's 7.42 m was
 // reported for --last 299 before), the intrinsics assumed are recorded, and an ATE that cannot
 // be computed is said, not left out.
@@ -239,12 +233,6 @@ TEST(RunContext, TheGroundTruthPathIsThatOfTheFramesUsedAndAMissingAteIsSaid) {
   ASSERT_EQ(two.exit_code, 0) << two.err;
   EXPECT_NE(two.out.find("ATE not computed: fewer than 3 keyframes"), std::string::npos) << two.out;
 }
-
-}  // namespace
-}  // namespace ifs::test
-
-namespace ifs::test {
-namespace {
 
 // Files under `dir` whose name ends in ".partial".
 int partial_files(const fs::path& dir) {

@@ -136,11 +136,6 @@ class DenseEstimator {
     return d;
   }
 
-  /// kFeaturesFirst: a valid RANSAC step with fewer than gate.refine_below_inliers inliers
-  /// refined by ICP from it, kept when ICP is valid and
-  /// within `gate` of it (method "ransac+icp"; inliers stay RANSAC's; directions the geometry
-  /// does not observe keep RANSAC's motion when the dense settings allow degenerate ones);
-  /// otherwise, and in the other modes, `r` unchanged.
   /// kHybrid with defer_refinement: estimate()'s valid RANSAC result refined by ICP, what
   /// estimate() gives without deferral; otherwise `r` unchanged.
   RigidResult complete(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
@@ -150,6 +145,11 @@ class DenseEstimator {
     return o && k ? refined_visual(r, *o, *k) : r;
   }
 
+  /// kFeaturesFirst: a valid RANSAC step with fewer than gate.refine_below_inliers inliers
+  /// refined by ICP from it, kept when ICP is valid and
+  /// within `gate` of it (method "ransac+icp"; inliers stay RANSAC's; directions the geometry
+  /// does not observe keep RANSAC's motion when the dense settings allow degenerate ones);
+  /// otherwise, and in the other modes, `r` unchanged.
   RigidResult refine(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
     if (mode != DenseMode::kFeaturesFirst || !r.valid) return r;
     if (r.inliers >= gate.refine_below_inliers) return r;  // well conditioned: the features' own
