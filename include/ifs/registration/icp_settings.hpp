@@ -40,8 +40,12 @@ struct IcpSettings {
   /// each other): at the result, the smallest eigenvalue of the point-to-plane information
   /// matrix sum J J^T (J = [p x n; n], origin normals, per matched pair, divided by the
   /// pair count) below this is invalid. Checked where the origin has normals, and every
-  /// Gauss-Newton step is refused below it.
-  double min_constraint_eigenvalue = 1e-3;
+  /// Gauss-Newton step is refused below it. 0.01 (was 1e-3) from the honesty suite
+  /// (tests/odometry/honesty_test.cpp): a plain corridor's axis gives 0.0009-0.0045 at results
+  /// 4 m off along it (point-to-point ICP and GICP then claimed them), 7-Scenes pairs 3-10
+  /// frames apart 0.018-0.041 (chosen on the default hallway, seed 7, and every 97th 7-Scenes
+  /// frame).
+  double min_constraint_eigenvalue = 0.01;
   /// Point-to-plane only: up to this many degenerate directions are not a failure. Each
   /// Gauss-Newton step then moves the estimate only along the information matrix's eigenvectors
   /// whose eigenvalue (per matched pair) is at least min_constraint_eigenvalue; along the others
