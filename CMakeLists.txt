@@ -28,6 +28,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/IfsWarnings.cmake)
+include(cmake/IfsSanitizers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 

@@ -9,8 +9,25 @@
 // back-end off (odometry alone, no model) for comparison.
 //
 //   ifs_bench_backend_memory [DATA_DIR] [--passes P] [--only defaults|odometry] [--threads N]
+//
+// Built with -DIFS_SANITIZE=address,undefined it is the soak of the reliability issue: the same
+// 10,000 frames under ASan and UBSan, heap as ASan's allocator counts it.
 #include <malloc.h>
 #include <unistd.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define IFS_BENCH_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define IFS_BENCH_ASAN 1
+#endif
+#endif
+#ifndef IFS_BENCH_ASAN
+#define IFS_BENCH_ASAN 0
+#endif
+#if IFS_BENCH_ASAN
+#include <sanitizer/allocator_interface.h>
+#endif
 
 #include <cstdio>
 #include <cstdlib>
@@ -28,10 +45,16 @@ namespace {
 using namespace ifs;
 
 // The heap the program holds [MB] (glibc's mallinfo2: bytes in allocated chunks, mmapped ones
-// included): the live data, without what the allocator keeps free inside the resident set.
+// included; under AddressSanitizer, whose allocator replaces glibc's, its count of the bytes
+// allocated and not freed): the live data, without what the allocator keeps free inside the
+// resident set (ASan's too: its quarantine of freed blocks, up to 256 MB by default).
 double heap_mb() {
+#if IFS_BENCH_ASAN
+  return double(__sanitizer_get_current_allocated_bytes()) / (1024.0 * 1024.0);
+#else
   const struct mallinfo2 m = mallinfo2();
   return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+#endif
 }
 
 // Resident set size [MB] from /proc/self/statm.

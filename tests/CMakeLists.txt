@@ -2,6 +2,32 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Tests that take long enough under the sanitizers (ASan and UBSan make them 2-4x slower) to
+# push the CI past its time: they carry the label `slow`, the sanitizer job
+# (scripts/sanitize.sh) leaves them out, the release build runs them with the rest. Each is a
+# whole run on many real frames or many registrations; what it exercises runs in the shorter
+# tests too. (gtest filter patterns: `*` matches any run of characters.)
+set(IFS_SLOW_TESTS
+    RunCli.KltWithTheBackEndOnItsOwnThreadGivesTheSameOutputAndCountsTheKeptImages
+    KltCli.ChainUnderIfsOnTheFirst300FramesOf7Scenes
+    IfsVerificationReal.ARegistrationMovedByOneTexturePeriodIsCaught
+    Backend.AcceptedLoopsAgreeWithTheGroundTruth
+    OdometryReal.IfsBeatsConsecutiveAtStride4WithGaitBlur
+    OdometryReal.IfsOnAllOf7ScenesMeetsTheAccuracyTarget
+    SevenScenes.ReadsAllThousandFramesWithPlausibleDepthAndGroundTruth
+    RunCli.DenseEstimatorsAndDepthFiltersAreSelectable
+    SynthCli.ShortMediumHallwayIsATumFolderWithGroundTruth
+    SynthCli.PlainWallsNeedALowerFastThresholdOrTheGridDetector
+    RunCli.VerificationChecksAreRecordedAndCanBeSwitchedOff
+    DemoCli.GeneratesAHallwayTrialRunsTheSelectorsAndWritesTheReport
+    RunCli.TheBackEndOnItsOwnThreadGivesTheSameOutput
+    # the honesty suite: 370 pairs by each estimator (635 s of CPU under the sanitizers)
+    EveryEstimator/Honesty.*
+    RunOdometry.TheDeferredHybridEqualsTheOneThatRefinesEveryRegistration
+    Backend.ABreakForcedByBlankFramesIsRejoinedWithTheTrueRelativePose
+    KltCli.ModesAreSelectableAndABadOneIsRejected)
+string(JOIN ":" IFS_SLOW_FILTER ${IFS_SLOW_TESTS})
+
 # Each folder is one test binary; its *.cpp files are globbed so components add their own.
 function(ifs_add_test_binary name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -14,7 +40,12 @@ function(ifs_add_test_binary name dir)
   target_compile_definitions(${name} PRIVATE IFS_TEST_DATA_DIR="${IFS_DATA_DIR}"
                              IFS_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   ifs_target_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  if(CMAKE_VERSION VERSION_LESS 3.22)  # (no TEST_FILTER: nothing labelled)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${IFS_SLOW_FILTER}" PROPERTIES TIMEOUT 900)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${IFS_SLOW_FILTER}" PROPERTIES TIMEOUT 900 LABELS slow)
+  endif()
 endfunction()
 
 ifs_add_test_binary(ifs_core_tests core ifs::core)
@@ -31,6 +62,7 @@ ifs_add_test_binary(ifs_mapping_tests mapping ifs::core ifs::io ifs::sim)  # the
 # the standard library, Eigen and each other (no OpenCV, FLANN, nanoflann, OpenNI2, nlohmann-json),
 # that no include/ifs header is in an include cycle, and that every umbrella is complete.
 set(IFS_EIGEN_ONLY_MODULES core pipeline registration eval io sim mapping)
+if(NOT IFS_SANITIZE)  # (they only compile: nothing for a sanitizer to see, and 90 translation units)
 set(IFS_EIGEN_ONLY_HEADERS "")
 foreach(m ${IFS_EIGEN_ONLY_MODULES})
   file(GLOB hs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/ifs/${m}/*.hpp)
@@ -71,6 +103,7 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${check} umbrellas ${PROJECT_SOURCE_DIR}/include ${IFS_EIGEN_ONLY_MODULES})
 else()
   message(STATUS "ifs: no Python 3, the header checks headers.eigen_only/no_cycles/umbrellas_complete are off")
+endif()
 endif()
 # ---- end of the public headers ---------------------------------------------------------------
 
@@ -138,7 +171,9 @@ endif()
 # ---- end of conformance ---------------------------------------------------------------------
 
 # ---- packaging: two tiny consumer projects -----------------------------------------------
-if(IFS_INSTALL)
+# (Not in a sanitizer build: they build ifs again, without the sanitizers; the release build
+# tests the packaging.)
+if(IFS_INSTALL AND NOT IFS_SANITIZE)
   set(prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer-install)
   add_test(NAME package.install
            COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${prefix} --config $<CONFIG>)
@@ -151,13 +186,15 @@ if(IFS_INSTALL)
                    --test-command consumer_find_package)
   set_tests_properties(package.find_package PROPERTIES FIXTURES_REQUIRED ifs_installed)
 endif()
-add_test(NAME package.add_subdirectory
-         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer/add_subdirectory
-                 ${CMAKE_CURRENT_BINARY_DIR}/consumer-add_subdirectory
-                 --build-generator ${CMAKE_GENERATOR} --build-makeprogram ${CMAKE_MAKE_PROGRAM}
-                 --build-target consumer_add_subdirectory
-                 --build-options -DIFS_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=$<CONFIG>
-                 --test-command consumer_add_subdirectory)
+if(NOT IFS_SANITIZE)
+  add_test(NAME package.add_subdirectory
+           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer/add_subdirectory
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer-add_subdirectory
+                   --build-generator ${CMAKE_GENERATOR} --build-makeprogram ${CMAKE_MAKE_PROGRAM}
+                   --build-target consumer_add_subdirectory
+                   --build-options -DIFS_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_BUILD_TYPE=$<CONFIG>
+                   --test-command consumer_add_subdirectory)
+endif()
 
 # ---- examples on the real data, checked by a small trajectory checker ---------------------
 if(TARGET ifs_example_custom_selector OR TARGET ifs_example_oni_odometry OR TARGET ifs_example_table1_pipelines)

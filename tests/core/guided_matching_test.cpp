@@ -40,7 +40,10 @@ Pair repeated_texture(const Pose& T_origin_candidate, int flips, std::uint64_t s
   std::vector<std::vector<std::uint8_t>> cand_rows(n);
   std::vector<Eigen::Vector3d> cand_pts(n);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d p(1.5 * u(rng), 1.0 * u(rng), 2.5 + 0.5 * u(rng));
+    // One draw after the other (z, y, x: the order GCC evaluated the constructor's arguments
+    // in, which C++ leaves unspecified; clang's left-to-right gave other points).
+    const double z = 2.5 + 0.5 * u(rng), y = 1.0 * u(rng), x = 1.5 * u(rng);
+    const Eigen::Vector3d p(x, y, z);
     std::vector<std::uint8_t> d = patterns[std::size_t(i % 25)];
     flip(d, 1);
     out.origin.points.push_back(p);

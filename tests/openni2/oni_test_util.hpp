@@ -176,7 +176,14 @@ inline Played play_with_openni_here(const std::string& path, int timeout_ms) {
     (f.getSensorType() == SENSOR_DEPTH ? p.depth : p.color).push_back(std::move(pic));
   }
   if (p.timed_out) {
-    for (VideoStream* s : streams) s->stop();  // the player thread then idles; never freed
+    for (VideoStream* s : streams) s->stop();  // the player thread then idles; never freed,
+    // but kept reachable (so LeakSanitizer does not count them as leaks)
+    struct Abandoned {
+      Device* device;
+      VideoStream *depth, *color;
+    };
+    static auto* abandoned = new std::vector<Abandoned>;
+    abandoned->push_back({devp, dp, cp});
     return p;
   }
   close_playback(dev, streams);
