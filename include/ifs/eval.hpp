@@ -6,5 +6,6 @@
 
 #include <ifs/eval/alignment.hpp>
 #include <ifs/eval/coverage.hpp>
+#include <ifs/eval/depth_noise.hpp>
 #include <ifs/eval/mesh_distance.hpp>
 #include <ifs/eval/metrics.hpp>

@@ -38,5 +38,6 @@ void add_compare_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_mesh_command(CLI::App& app);
+void add_depth_noise_command(CLI::App& app);
 
 }  // namespace ifs::cli

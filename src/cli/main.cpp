@@ -25,6 +25,7 @@ constexpr AddCommand kCommands[] = {
     ifs::cli::add_compare_command,
     ifs::cli::add_demo_command,
     ifs::cli::add_synth_command,
+    ifs::cli::add_depth_noise_command,
 };
 
 }  // namespace
