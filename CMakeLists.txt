@@ -19,6 +19,9 @@ option(IFS_WITH_OPENCV "Build ifs::opencv (image I/O, folder sources, features)"
 option(IFS_WITH_OPENNI2 "Build ifs::openni2 when OpenNI2 is found" ON)
 option(IFS_WITH_FLANN "Build ifs::flann (FLANN descriptor matcher, FLANN 3D KD-tree)" ON)
 option(IFS_WITH_NANOFLANN "Build ifs::nanoflann (nanoflann 3D KD-tree) when nanoflann is found" ON)
+# Like OpenCV's OPENCV_ENABLE_NONFREE: algorithms patented in some jurisdictions. ON builds ifs's
+# own SURF into ifs::opencv (--features surf without OpenCV's xfeatures2d).
+option(IFS_ENABLE_NONFREE "Build the patent-encumbered algorithms (ifs's own SURF)" OFF)
 set(IFS_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real RGB-D data sets the tests read (overridden at run time by IFS_DATA_DIR)")
 

@@ -4,9 +4,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
+# (opencv-doc: the graffiti images and homography of tests/opencv/surf_test.cpp)
 PKGS="build-essential cmake pkg-config libeigen3-dev libopencv-dev libflann-dev libnanoflann-dev libopenni2-dev
       libgtest-dev libcli11-dev nlohmann-json3-dev libceres-dev chromium python3 libdeflate-dev libturbojpeg0-dev libspng-dev
-      clang-14 libfuzzer-14-dev"
+      clang-14 libfuzzer-14-dev opencv-doc"
 missing=""
 for p in $PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
 if [ -n "$missing" ]; then

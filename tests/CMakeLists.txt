@@ -115,6 +115,9 @@ endif()
 
 if(TARGET ifs_opencv)
   ifs_add_test_binary(ifs_opencv_tests opencv ifs::opencv ifs::sim ${OpenCV_LIBS})  # sim: GaitBlur on 7-Scenes
+  if(TARGET ifs_opencv_tests AND IFS_ENABLE_NONFREE)
+    target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_OWN_SURF=1)  # surf_test.cpp
+  endif()
   if(TARGET ifs_opencv_tests AND TARGET ifs_flann)
     target_link_libraries(ifs_opencv_tests PRIVATE ifs::flann)  # FLANN vs brute force on real features
     target_compile_definitions(ifs_opencv_tests PRIVATE IFS_TEST_HAVE_FLANN=1)
@@ -145,6 +148,9 @@ if(TARGET ifs_cli)
     target_link_libraries(ifs_cli_tests PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS})
     target_include_directories(ifs_cli_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
     add_dependencies(ifs_cli_tests ifs_cli)
+    if(IFS_ENABLE_NONFREE)
+      target_compile_definitions(ifs_cli_tests PRIVATE IFS_TEST_HAVE_OWN_SURF=1)  # --features surf works
+    endif()
   endif()
 endif()
 

@@ -218,7 +218,7 @@ void add_run(CLI::App& app, bool dry) {
   cmd->add_option("--selector", a->config.selector, "ifs | consecutive | stride | manual | sharpness")->capture_default_str();
   cmd->add_option("--window", a->config.window, "Window N: frames after the origin it may be registered to")->capture_default_str()
       ->check(whole(1, 100000));
-  cmd->add_option("--features", a->config.features, "orb | sift | akaze | brisk | surf (where OpenCV has it)")->capture_default_str();
+  cmd->add_option("--features", a->config.features, "orb | sift | akaze | brisk | surf (built with IFS_ENABLE_NONFREE, or where OpenCV has it)")->capture_default_str();
   cmd->add_option("--max-features", a->config.max_features, "Keypoints per frame")->capture_default_str()
       ->check(whole(1, 1e6));
   cmd->add_option("--max-depth-step", a->config.max_depth_step,

@@ -24,13 +24,16 @@
 
 #include "depth_lookup.hpp"
 #include "grid_orb.hpp"
+#ifdef IFS_HAVE_OWN_SURF
+#include "surf.hpp"
+#endif
 
 namespace ifs {
 namespace {
 
 constexpr const char* kSurfUnavailable =
     "SURF needs OpenCV built with xfeatures2d (nonfree); this OpenCV has none: use --features "
-    "sift|orb|akaze|brisk";
+    "sift|orb|akaze|brisk, or build ifs with -DIFS_ENABLE_NONFREE=ON for ifs's own SURF";
 
 /// The frame's color as a gray cv::Mat: a header on the frame's pixels when they are already
 /// one channel, else converted into `storage`.
@@ -122,8 +125,19 @@ cv::Ptr<cv::Feature2D> make_detector(const FeatureSettings& s) {
     case FeatureType::kBrisk:
       return cv::BRISK::create(s.brisk_threshold, s.brisk_octaves);
     case FeatureType::kSurf:
-#ifdef IFS_HAVE_XFEATURES2D
-      return cv::xfeatures2d::SURF::create(s.surf_hessian_threshold);
+#if defined(IFS_HAVE_OWN_SURF)
+    {
+      // ifs's own, preferred to xfeatures2d's where both exist: the same features whatever
+      // OpenCV was built with.
+      detail::SurfParams p;
+      p.hessian_threshold = s.surf_hessian_threshold / detail::kOpenCvHessianRatio;
+      p.upright = s.surf_upright;
+      // Only the strongest max_features are kept (below): describing the others is wasted.
+      p.max_features = s.max_features;
+      return cv::makePtr<detail::Surf>(p);
+    }
+#elif defined(IFS_HAVE_XFEATURES2D)
+      return cv::xfeatures2d::SURF::create(s.surf_hessian_threshold, 4, 3, false, s.surf_upright);
 #else
       break;
 #endif
@@ -169,7 +183,9 @@ FeatureType parse_feature_type(std::string_view name) {
 
 bool feature_type_available(FeatureType type) noexcept {
   if (type != FeatureType::kSurf) return true;
-#ifdef IFS_HAVE_XFEATURES2D
+#if defined(IFS_HAVE_OWN_SURF)
+  return true;
+#elif defined(IFS_HAVE_XFEATURES2D)
   // xfeatures2d may be built without the non-free algorithms: SURF::create throws then.
   static const bool available = [] {
     try {

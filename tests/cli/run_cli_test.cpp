@@ -312,9 +312,12 @@ TEST(RunCli, BadOptionsAreRejectedClearly) {
   CliResult r = run_ifs("run " + in + " --selector nonsense --out " + q(out));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--selector 'nonsense'"), std::string::npos) << r.err;
+#ifndef IFS_TEST_HAVE_OWN_SURF  // (with ifs's own SURF, --features surf runs)
   r = run_ifs("run " + in + " --features surf --out " + q(out));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("SURF"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("IFS_ENABLE_NONFREE"), std::string::npos) << r.err;
+#endif
   r = run_ifs("run " + in + " --selector manual --out " + q(out));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--keyframes"), std::string::npos) << r.err;

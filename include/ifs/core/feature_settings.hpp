@@ -76,8 +76,13 @@ struct FeatureSettings {
   // BRISK (cv::BRISK): AGAST threshold (>= 0) and octaves (>= 0).
   int brisk_threshold = 30;
   int brisk_octaves = 3;
-  // SURF (cv::xfeatures2d::SURF, 64 floats): Hessian threshold (>= 0).
+  // SURF (64 floats; ifs's own with IFS_ENABLE_NONFREE, else cv::xfeatures2d::SURF where OpenCV
+  // has it): Hessian threshold (>= 0) on det(H) of the box filters, in OpenCV's units (ifs's
+  // SURF, normalised as the paper, divides it by 25 to compare with the same blobs).
   double surf_hessian_threshold = 100.0;
+  /// U-SURF: no orientation (descriptors in the image's axes): faster, and more distinctive
+  /// where the camera does not roll, but not rotation invariant.
+  bool surf_upright = false;
 };
 
 }  // namespace ifs
