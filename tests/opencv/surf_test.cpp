@@ -122,7 +122,10 @@ cv::Mat texture(int side) {
   cv::Mat img(side, side, CV_8U, cv::Scalar(128));
   cv::RNG rng(20260);
   for (int k = 0; k < 260; ++k) {
-    const cv::Point c(rng.uniform(0, side), rng.uniform(0, side));
+    // One draw after the other, y first: the order GCC evaluated the constructor's arguments
+    // in (C++ leaves it unspecified; clang's left-to-right gave another texture).
+    const int y = rng.uniform(0, side), x = rng.uniform(0, side);
+    const cv::Point c(x, y);
     const int a = rng.uniform(3, 22), b = rng.uniform(3, 22);
     const cv::Scalar gray(rng.uniform(0, 256));
     if (k % 2 == 0)
