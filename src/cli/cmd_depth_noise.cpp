@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <utility>
@@ -36,16 +35,6 @@ struct DepthNoiseArgs {
   SourceOptions source;
   DepthNoiseSettings study;
 };
-
-void write_text(const fs::path& file, const std::string& text) {
-  write_then_rename(file, [&text](const std::string& path) {
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw OutputError(path, "cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) throw OutputError(path, "write failed");
-  });
-}
 
 double mm(double m) { return m * 1e3; }
 
@@ -121,7 +110,7 @@ void run_depth_noise(const DepthNoiseArgs& a) {
                   {"temporal_sigma_m", num(b.temporal_sigma_m)},
                   {"temporal_pixels", b.temporal_pixels}});
   }
-  auto fit_json = [&num](const QuadraticNoise& q) {
+  auto fit_json = [](const QuadraticNoise& q) {
     return q.valid() ? nlohmann::json{{"c0_m", q.c(0)}, {"c1", q.c(1)}, {"c2_per_m", q.c(2)}} : nlohmann::json(nullptr);
   };
   nlohmann::json j{{"input", a.input},
@@ -134,9 +123,9 @@ void run_depth_noise(const DepthNoiseArgs& a) {
                    {"fit_temporal", fit_json(fit_t)},
                    {"per_frame", frames}};
   const fs::path out(a.out_dir);
-  write_text(out / "depth_noise.csv", csv);
-  write_text(out / "depth_noise.json", j.dump(2) + "\n");
-  write_text(out / "depth_noise.svg", plot_svg(bins, fit));
+  write_file(out / "depth_noise.csv", [&](std::ostream& o) { o << csv; });
+  write_file(out / "depth_noise.json", [&](std::ostream& o) { o << j.dump(2) << '\n'; });
+  write_file(out / "depth_noise.svg", [&](std::ostream& o) { o << plot_svg(bins, fit); });
 
   std::printf("%zu frames, a plane in %zu\n", study.frames(), study.planes());
   std::printf("%10s %14s %10s %14s %10s\n", "distance", "about plane", "samples", "over time", "pixels");

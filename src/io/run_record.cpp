@@ -45,18 +45,6 @@ constexpr const char* kLoopsHeader = "from,to,source,score,inliers,overlap,accep
 
 // ---- writing ---------------------------------------------------------------------------
 
-/// Writes one file: opened, filled by `body`, flushed and checked; through FILE.partial renamed
-/// into place (write_then_rename), so that an interrupted run leaves no half-written FILE.
-void write_file(const fs::path& file, const std::function<void(std::ostream&)>& body) {
-  write_then_rename(file, [&](const std::string& path) {
-    std::ofstream out(path);
-    if (!out) throw OutputError(file.string(), "cannot open for writing");
-    body(out);
-    out.flush();
-    if (!out) throw OutputError(file.string(), "write failed");
-  });
-}
-
 void write_keyframes(std::ostream& out, const std::vector<KeyframeRow>& rows) {
   out << kKeyframesHeader << '\n';
   for (const auto& k : rows) {

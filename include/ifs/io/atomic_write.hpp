@@ -5,6 +5,9 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -47,6 +50,18 @@ void write_then_rename(const std::filesystem::path& file, Write&& write) {
     throw OutputError(file.string(), "cannot rename the finished " + partial.filename().string() + " into place: " +
                                          ec.message());
   }
+}
+
+/// Writes one text file through write_then_rename: opened, filled by `body`, flushed and
+/// checked. A failure is an OutputError naming FILE.
+inline void write_file(const std::filesystem::path& file, const std::function<void(std::ostream&)>& body) {
+  write_then_rename(file, [&](const std::string& path) {
+    std::ofstream out(path);
+    if (!out) throw OutputError(file.string(), "cannot open for writing");
+    body(out);
+    out.flush();
+    if (!out) throw OutputError(file.string(), "write failed");
+  });
 }
 
 }  // namespace ifs
