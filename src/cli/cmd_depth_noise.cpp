@@ -92,8 +92,8 @@ void run_depth_noise(const DepthNoiseArgs& a) {
   if (study.planes() == 0)
     std::fprintf(stderr, "ifs: note: no frame shows a flat surface over %d%% of its depth pixels: the spread over "
                  "time only\n", int(std::lround(100 * a.study.min_plane_share)));
-  const QuadraticNoise fit = study.fit_quadratic(false);
-  const QuadraticNoise fit_t = study.fit_quadratic(true);
+  const QuadraticNoise fit = DepthNoiseStudy::fit_quadratic(bins, false);
+  const QuadraticNoise fit_t = DepthNoiseStudy::fit_quadratic(bins, true);
   std::string csv = "distance_m,spatial_sigma_m,spatial_samples,temporal_sigma_m,temporal_pixels\n";
   nlohmann::json jb = nlohmann::json::array();
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };

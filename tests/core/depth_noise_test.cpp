@@ -57,7 +57,7 @@ TEST(DepthNoise, RecoversTheModelsSigmaAtOneTwoAndFourMetresWithinTenPercent) {
     EXPECT_NEAR(b->temporal_sigma_m, truth, 0.10 * truth) << z << " m, " << b->temporal_pixels << " pixels";
   }
   // The fitted a + b z^2 against the model's 1.2 mm + 1.9 mm (z - 0.4)^2 between 1 and 4 m.
-  const QuadraticNoise q = study.fit_quadratic();
+  const QuadraticNoise q = DepthNoiseStudy::fit_quadratic(study.bins());
   ASSERT_TRUE(q.valid());
   for (double z : {1.0, 2.0, 4.0}) EXPECT_NEAR(q.at(z), model.axial_sigma_m(z), 0.10 * model.axial_sigma_m(z)) << z;
 }

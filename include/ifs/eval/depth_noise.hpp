@@ -159,14 +159,14 @@ class DepthNoiseStudy {
     return list;
   }
 
-  /// sigma(z) = c0 + c1 z + c2 z^2 fitted by least squares to the bins' spatial (or temporal)
-  /// sigmas, each bin weighted by its samples over sigma^2 (relative errors count alike);
-  /// invalid with fewer than three bins.
-  QuadraticNoise fit_quadratic(bool temporal = false) const {
+  /// sigma(z) = c0 + c1 z + c2 z^2 fitted by least squares to the spatial (or temporal) sigmas
+  /// of `bins` (those of bins()), each bin weighted by its samples over sigma^2 (relative errors
+  /// count alike); invalid with fewer than three bins.
+  static QuadraticNoise fit_quadratic(const std::vector<DepthNoiseBin>& bins, bool temporal = false) {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     Eigen::Vector3d y = Eigen::Vector3d::Zero();
     int used = 0;
-    for (const DepthNoiseBin& b : bins()) {
+    for (const DepthNoiseBin& b : bins) {
       const double s = temporal ? b.temporal_sigma_m : b.spatial_sigma_m;
       if (!std::isfinite(s) || !(s > 0.0)) continue;
       const double w = double(temporal ? b.temporal_pixels : b.spatial_samples) / (s * s);
