@@ -13,6 +13,7 @@
 #include <ifs/core/error.hpp>
 #include <ifs/odometry/odometry.hpp>
 
+#include "odometry/frame_damage.hpp"
 #include "test_data.hpp"
 
 namespace ifs {
@@ -28,34 +29,12 @@ class Damage : public SourceDecorator {
   std::optional<Frame> next() override {
     std::optional<Frame> f = SourceDecorator::next();
     if (!f) return f;
-    const bool blank = f->index >= from_ && f->index < to_;
-    const bool mirror = mirror_after_ && f->index >= *mirror_after_;
-    if (!blank && !mirror) return f;
-    FramePixels px;
-    px.color = Image<std::uint8_t>::copy_of(f->color);
-    px.depth_raw = Image<std::uint16_t>::copy_of(f->depth.raw);
-    const int w = px.depth_raw.width(), h = px.depth_raw.height();
-    if (blank) {
-      for (int v = 0; v < h; ++v)
-        for (int u = 0; u < w; ++u) px.depth_raw(u, v) = 0;
-    } else {
-      mirror_rows(px.depth_raw);
-      mirror_rows(px.color);
-    }
-    Frame out = make_owning_frame(std::move(px), f->color_order, f->depth.metres_per_unit, f->intrinsics, f->index,
-                                  f->timestamp_s);
-    out.color_intrinsics = f->color_intrinsics;
-    return out;
+    if (f->index >= from_ && f->index < to_) return test::without_depth(*f);
+    if (mirror_after_ && f->index >= *mirror_after_) return test::mirrored(*f);
+    return f;
   }
 
  private:
-  template <class T>
-  static void mirror_rows(Image<T>& im) {
-    const int c = im.channels();
-    for (int v = 0; v < im.height(); ++v)
-      for (int u = 0; u < im.width() / 2; ++u)
-        for (int k = 0; k < c; ++k) std::swap(im(u, v, k), im(im.width() - 1 - u, v, k));
-  }
   std::size_t from_, to_;
   std::optional<std::size_t> mirror_after_;
 };

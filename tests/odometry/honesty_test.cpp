@@ -20,6 +20,7 @@
 #include <ifs/opencv/folder_sources.hpp>
 #include <ifs/sim/hallway.hpp>
 
+#include "odometry/frame_damage.hpp"
 #include "test_data.hpp"
 
 namespace ifs {
@@ -61,35 +62,6 @@ Frame uniform_frame(const Frame& like, std::uint8_t grey, double plane_z_m, doub
   Frame f = make_owning_frame(std::move(px), ColorOrder::kRGB, 0.001, like.intrinsics, index, 0.0);
   f.color_intrinsics = like.color_intrinsics;
   return f;
-}
-
-// `f` with every depth pixel invalid (the colour kept).
-Frame without_depth(const Frame& f) {
-  FramePixels px;
-  px.color = Image<std::uint8_t>::copy_of(f.color);
-  px.depth_raw = Image<std::uint16_t>(f.depth.width(), f.depth.height(), 1, 0);
-  Frame out = make_owning_frame(std::move(px), f.color_order, f.depth.metres_per_unit, f.intrinsics, f.index,
-                                f.timestamp_s);
-  out.color_intrinsics = f.color_intrinsics;
-  return out;
-}
-
-// `f` mirrored left-right, colour and depth: a world no rigid motion reaches.
-Frame mirrored(const Frame& f) {
-  FramePixels px;
-  px.color = Image<std::uint8_t>::copy_of(f.color);
-  px.depth_raw = Image<std::uint16_t>::copy_of(f.depth.raw);
-  auto flip = [](auto& im) {
-    for (int v = 0; v < im.height(); ++v)
-      for (int u = 0; u < im.width() / 2; ++u)
-        for (int k = 0; k < im.channels(); ++k) std::swap(im(u, v, k), im(im.width() - 1 - u, v, k));
-  };
-  flip(px.color);
-  flip(px.depth_raw);
-  Frame out = make_owning_frame(std::move(px), f.color_order, f.depth.metres_per_unit, f.intrinsics, f.index,
-                                f.timestamp_s);
-  out.color_intrinsics = f.color_intrinsics;
-  return out;
 }
 
 // The share of a's depth pixels (every 8th) that b sees at the same depth (within 10 cm) under
@@ -158,12 +130,12 @@ const HonestyData& honesty_data() {
     }
     // All-holes depth: the colour of a frame, no depth, against the frame 10 later (overlapping).
     for (std::size_t i = 0; i + 1 < kitchen.size() && i < 40; i += 2) {
-      const std::size_t holes = d.add(without_depth(kitchen[i]));
+      const std::size_t holes = d.add(test::without_depth(kitchen[i]));
       d.pair(holes, k_id[i + 1], relative(*kitchen_gt, kitchen[i], kitchen[i + 1]), "all-holes");
       d.pair(k_id[i + 1], holes, relative(*kitchen_gt, kitchen[i + 1], kitchen[i]), "all-holes");
     }
     // A frame against its own mirror image.
-    for (std::size_t i = 0; i < kitchen.size(); i += 10) d.pair(k_id[i], d.add(mirrored(kitchen[i])), std::nullopt, "mirror");
+    for (std::size_t i = 0; i < kitchen.size(); i += 10) d.pair(k_id[i], d.add(test::mirrored(kitchen[i])), std::nullopt, "mirror");
 
     // ---- the synthetic hallway: frames 4-5 m apart (a plain corridor repeats itself), and
     // against the kitchen ---------------------------------------------------------------------
