@@ -13,10 +13,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <ifs/core/depth_noise_model.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/eval/depth_noise.hpp>
 #include <ifs/io/atomic_write.hpp>
-#include <ifs/registration/uncertainty.hpp>
 
 #include "checks.hpp"
 #include "commands.hpp"

@@ -8,6 +8,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <ifs/core/error.hpp>
+#include <ifs/opencv/depth_filters.hpp>
+
 #include "checks.hpp"
 
 
@@ -41,8 +44,26 @@ void add_source_options(CLI::App& cmd, SourceOptions& o) {
   cmd.add_option("--depth-scale", o.depth_scale, "Raw depth units per metre (TUM: 5000, mm: 1000)")
       ->check(positive(1e9))
       ->group("Input");
-  cmd.add_option("--depth-filter", o.depth_filter, "Depth filter: none | median | bilateral (holes stay holes)")
+  auto bare = [](DepthFilterKind k) {
+    DepthFilterSettings s;
+    s.kind = k;
+    return depth_filter_spec(s);
+  };
+  cmd.add_option("--depth-filter", o.depth_filter,
+                 "Depth filter (holes stay holes): none | median[:K] | bilateral[:D,SIGMA_DEPTH_M,SIGMA_SPACE_PX]; "
+                 "K and D odd 3..15, sigmas > 0 (bare median = " + bare(DepthFilterKind::kMedian) +
+                     ", bilateral = " + bare(DepthFilterKind::kBilateral) + ")")
       ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& spec) {
+            try {
+              parse_depth_filter_spec(spec);
+            } catch (const InvalidArgument& e) {
+              return std::string(e.what());
+            }
+            return std::string();
+          },
+          "SPEC"))
       ->group("Input");
   cmd.add_option("--gait-blur", o.gait_blur,
                  "Synthetic gait motion blur on color: sharp at the roll inflection points, most blurred "

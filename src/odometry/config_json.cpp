@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <ifs/odometry/odometry.hpp>
+#include <ifs/opencv/depth_filters.hpp>
 
 namespace ifs {
 
@@ -49,7 +50,7 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"gait_blur", or_null(s.gait_blur)},
                             {"min_depth_m", or_null(s.min_depth_m)},
                             {"max_depth_m", or_null(s.max_depth_m)},
-                            {"depth_filter", s.depth_filter},
+                            {"depth_filter", depth_filter_spec(parse_depth_filter_spec(s.depth_filter))},
                             {"voxel_m", c.voxel_m},
                             {"map", c.map},
                             {"full_matrix", c.full_matrix},

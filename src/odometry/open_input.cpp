@@ -119,11 +119,8 @@ std::unique_ptr<FrameSource> open_input(const std::string& input, const SourceCo
     }
     src = std::make_unique<GaitBlurSource>(std::move(src), g);
   }
-  if (o.depth_filter != "none") {
-    DepthFilterSettings f;
-    f.kind = parse_depth_filter(o.depth_filter);
+  if (const DepthFilterSettings f = parse_depth_filter_spec(o.depth_filter); f.kind != DepthFilterKind::kNone)
     src = std::make_unique<DepthFilterSource>(std::move(src), f);
-  }
   if (o.min_depth_m || o.max_depth_m) {
     src = std::make_unique<DepthRangeSource>(std::move(src), o.min_depth_m.value_or(0.0),
                                              o.max_depth_m.value_or(std::numeric_limits<double>::max()));

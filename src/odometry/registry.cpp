@@ -29,6 +29,7 @@ template <class Dense>
 EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
   Dense d;
   d.settings.cloud.max_points = c.dense_points;
+  d.settings.depth_weighted = c.depth_weighted;
   EstimatorParts parts;
   DenseEstimator<Dense> e(d, RansacSvdEstimator(c.ransac_settings()), mode);
   // The hybrid refines the registrations the pipeline keeps (keyframe steps, the back-end's
@@ -50,6 +51,7 @@ EstimatorParts auto_parts(const PipelineConfig& c) {
   d.settings.cloud.max_points = c.dense_points;
   d.settings.max_degenerate_dof = 2;
   d.settings.min_constraint_eigenvalue = c.degenerate_eigenvalue;
+  d.settings.depth_weighted = c.depth_weighted;
   DenseEstimator<IcpPointToPlane> e(d, RansacSvdEstimator(c.ransac_settings()), DenseMode::kFeaturesFirst);
   e.gate.refine_below_inliers = c.refine_below_inliers;
   EstimatorParts parts;

@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -179,20 +181,96 @@ DepthFilterKind parse_depth_filter(std::string_view name) {
   throw InvalidArgument("unknown depth filter '" + std::string(name) + "' (accepted: none, median, bilateral)");
 }
 
-void check_depth_filter_settings(const DepthFilterSettings& s) {
+namespace {
+
+// What is wrong with `s` ("" when nothing is), for check_depth_filter_settings and the spec parser.
+std::string settings_problem(const DepthFilterSettings& s) {
   auto odd_in_range = [](int k) { return k >= 3 && k <= 15 && k % 2 == 1; };
   if (s.kind == DepthFilterKind::kMedian && !odd_in_range(s.median_kernel))
-    throw InvalidArgument("depth filter: the median kernel must be odd, 3..15 (got " +
-                          std::to_string(s.median_kernel) + ")");
+    return "the median kernel must be odd, 3..15 (got " + std::to_string(s.median_kernel) + ")";
   if (s.kind == DepthFilterKind::kBilateral) {
     if (!odd_in_range(s.bilateral_diameter))
-      throw InvalidArgument("depth filter: the bilateral diameter must be odd, 3..15 (got " +
-                            std::to_string(s.bilateral_diameter) + ")");
-    if (!(s.sigma_depth_m > 0.0) || !std::isfinite(s.sigma_depth_m))
-      throw InvalidArgument("depth filter: the bilateral depth sigma must be positive");
-    if (!(s.sigma_space_px > 0.0) || !std::isfinite(s.sigma_space_px))
-      throw InvalidArgument("depth filter: the bilateral space sigma must be positive");
+      return "the bilateral diameter must be odd, 3..15 (got " + std::to_string(s.bilateral_diameter) + ")";
+    if (!(s.sigma_depth_m > 0.0) || !std::isfinite(s.sigma_depth_m)) return "the bilateral depth sigma must be positive";
+    if (!(s.sigma_space_px > 0.0) || !std::isfinite(s.sigma_space_px)) return "the bilateral space sigma must be positive";
   }
+  return "";
+}
+
+constexpr const char* kSpecForms = "none, median[:K] or bilateral[:D[,SIGMA_DEPTH_M[,SIGMA_SPACE_PX]]]; K and D odd, "
+                                   "3..15, the sigmas > 0 (metres, pixels)";
+
+// The shortest %g form that reads back as v.
+std::string shortest(double v) {
+  char buf[40];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+}  // namespace
+
+void check_depth_filter_settings(const DepthFilterSettings& s) {
+  const std::string problem = settings_problem(s);
+  if (!problem.empty()) throw InvalidArgument("depth filter: " + problem);
+}
+
+DepthFilterSettings parse_depth_filter_spec(std::string_view spec) {
+  const std::string text(spec);
+  auto bad = [&](const std::string& what) {
+    throw InvalidArgument("depth filter '" + text + "': " + what + " (accepted: " + kSpecForms + ")");
+  };
+  const std::size_t colon = text.find(':');
+  DepthFilterSettings s;
+  try {
+    s.kind = parse_depth_filter(text.substr(0, colon));
+  } catch (const InvalidArgument&) {
+    bad("unknown filter '" + text.substr(0, colon) + "'");
+  }
+  if (colon == std::string::npos) return s;
+  // The parameters: comma-separated numbers, each read in full.
+  std::vector<double> values;
+  std::size_t at = colon + 1;
+  while (true) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string field = text.substr(at, comma - at);
+    char* end = nullptr;
+    const double v = field.empty() || std::isspace(static_cast<unsigned char>(field[0])) ? 0.0 : std::strtod(field.c_str(), &end);
+    if (field.empty() || end != field.c_str() + field.size() || !std::isfinite(v)) bad("'" + field + "' is not a number");
+    values.push_back(v);
+    if (comma == text.size()) break;
+    at = comma + 1;
+  }
+  auto whole = [&](double v, const char* what) {
+    if (!(v == std::floor(v)) || std::abs(v) > 1e6) bad(std::string("the ") + what + " must be a whole number (got " + shortest(v) + ")");
+    return int(v);
+  };
+  if (s.kind == DepthFilterKind::kNone) bad("'none' takes no parameters");
+  if (s.kind == DepthFilterKind::kMedian) {
+    if (values.size() != 1) bad("median takes one parameter, the kernel K");
+    s.median_kernel = whole(values[0], "median kernel");
+  } else {
+    if (values.size() > 3) bad("bilateral takes at most three parameters, D,SIGMA_DEPTH_M,SIGMA_SPACE_PX");
+    s.bilateral_diameter = whole(values[0], "bilateral diameter");
+    if (values.size() > 1) s.sigma_depth_m = values[1];
+    if (values.size() > 2) s.sigma_space_px = values[2];
+  }
+  const std::string problem = settings_problem(s);
+  if (!problem.empty()) bad(problem);
+  return s;
+}
+
+std::string depth_filter_spec(const DepthFilterSettings& s) {
+  switch (s.kind) {
+    case DepthFilterKind::kNone: return "none";
+    case DepthFilterKind::kMedian: return "median:" + std::to_string(s.median_kernel);
+    case DepthFilterKind::kBilateral:
+      return "bilateral:" + std::to_string(s.bilateral_diameter) + "," + shortest(s.sigma_depth_m) + "," +
+             shortest(s.sigma_space_px);
+  }
+  return "none";
 }
 
 Frame filter_depth(const Frame& frame, const DepthFilterSettings& s) {

@@ -29,8 +29,8 @@ struct DepthNoiseSettings {
   int pixel_step = 2;            ///< every k-th pixel in u and v
   double bin_m = 0.25;           ///< distance bins centred on multiples of this [m]
   /// A point belongs to the plane when its depth is within band_per_m2 * z^2 (at least
-  /// min_band_m) of the plane's along its ray: 6-10 sigma of the Kinect's noise model
-  /// (1.2 mm + 1.9 mm (z - 0.4)^2) from 1 to 4 m, so the band keeps the noise whole but little
+  /// min_band_m) of the plane's along its ray: 6-10 sigma of the library's Kinect noise model
+  /// (DepthNoiseModel, core/depth_noise_model.hpp: 1.2 mm + 1.9 mm (z - 0.4)^2) from 1 to 4 m, so the band keeps the noise whole but little
   /// of what stands in front of the surface (0.03 let a kitchen's clutter in).
   double band_per_m2 = 0.012;
   double min_band_m = 0.02;

@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include <ifs/core/frame.hpp>
@@ -43,6 +44,20 @@ struct DepthFilterSettings {
 
 /// Throws InvalidArgument for settings outside the ranges documented above.
 void check_depth_filter_settings(const DepthFilterSettings& s);
+
+/// The settings a filter spec names (the form of `--depth-filter`):
+///   "none";
+///   "median" or "median:K" (K the kernel: odd, 3..15);
+///   "bilateral" or "bilateral:D[,SIGMA_DEPTH_M[,SIGMA_SPACE_PX]]" (D the diameter: odd,
+///   3..15; the sigmas > 0, in metres and pixels).
+/// The kind's name is case-insensitive; parameters left out keep DepthFilterSettings'
+/// defaults, so "median" is "median:5" and "bilateral" "bilateral:5,0.03,2". Throws
+/// InvalidArgument naming the spec, what is wrong and the accepted form and ranges.
+DepthFilterSettings parse_depth_filter_spec(std::string_view spec);
+
+/// The spec of `s` with every parameter written out ("none", "median:5",
+/// "bilateral:5,0.03,2"); parse_depth_filter_spec reads it back to the same settings.
+std::string depth_filter_spec(const DepthFilterSettings& s);
 
 /// The frame with its depth filtered as `s` says. The result owns its depth (raw uint16 at
 /// the same scale when the input is raw, float metres when it is float metres); index,

@@ -31,7 +31,7 @@ struct SourceConfig {
   std::optional<double> depth_scale;    ///< raw depth units per metre
   std::string color_intrinsics;         ///< "fx,fy,cx,cy" of an unregistered colour camera, or "registered"
   std::optional<std::string> gait_blur; ///< set: synthetic gait blur; "" the defaults or "FREQ_HZ,MAX_BLUR_PX"
-  std::string depth_filter = "none";    ///< none | median | bilateral
+  std::string depth_filter = "none";    ///< none | median[:K] | bilateral[:D,SIGMA_DEPTH_M,SIGMA_SPACE_PX] (opencv/depth_filters.hpp)
 };
 
 /// Every option of a run: make_pipeline(config) composes the pipeline it describes and
@@ -73,6 +73,10 @@ struct PipelineConfig {
   double ransac_threshold_m = RansacSettings{}.inlier_threshold_m;
   int ransac_iterations = RansacSettings{}.max_iterations;
   int min_inliers = RansacSettings{}.min_inliers;
+  /// Kinect depth-noise weights wherever a registration fits: RANSAC's least-squares refit
+  /// and the dense estimators (icp, plane-icp, gicp, the hybrid's and auto's refinement),
+  /// all with the one DepthNoiseModel (RansacSettings::depth_weighted_refit,
+  /// IcpSettings::depth_weighted).
   bool depth_weighted = RansacSettings{}.depth_weighted_refit;
   double robust_scale_m = RansacSettings{}.robust_scale_m;
   bool ransac_prerejection = RansacSettings{}.prerejection;  ///< RansacSettings::prerejection

@@ -169,9 +169,10 @@ class BasicIcpPointToPlane : public detail::IcpEntryPoints<BasicIcpPointToPlane<
   }
 };
 
-/// Generalized ICP (plane-to-plane): minimises sum w d^T (C_o + R C_c R^T)^-1 d with
+/// Generalized ICP (plane-to-plane): minimises sum d^T (C_o + R C_c R^T)^-1 d with
 /// d = q_origin - T p_candidate by Gauss-Newton (the combined covariance fixed per
-/// iteration). Needs covariances on both clouds (make_cloud and prepare add them: from the
+/// iteration); depth-weighted, each C is scaled by its point's relative depth variance
+/// (DepthNoiseModel::relative_variance). Needs covariances on both clouds (make_cloud and prepare add them: from the
 /// normals by default, settings.covariance_source).
 template <class Index = KdTree3>
 class BasicGeneralizedIcp : public detail::IcpEntryPoints<BasicGeneralizedIcp<Index>, Index> {
@@ -235,17 +236,24 @@ class BasicGeneralizedIcp : public detail::IcpEntryPoints<BasicGeneralizedIcp<In
       Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
       const Eigen::Matrix3d R = T.linear();
+      const DepthNoiseModel& noise = settings.depth_noise;
       for (const auto& p : pairs) {
-        const Eigen::Vector3d pc = T * cand.points[std::size_t(p.c)];
-        const Eigen::Vector3d d = origin.points[std::size_t(p.o)] - pc;
+        const Eigen::Vector3d& po = origin.points[std::size_t(p.o)];
+        const Eigen::Vector3d& pk = cand.points[std::size_t(p.c)];
+        const Eigen::Vector3d pc = T * pk;
+        const Eigen::Vector3d d = po - pc;
+        // Depth-weighted: each plane covariance scaled by its own point's depth variance (the
+        // pair's scalar weight p.w is not used: the scaled covariances are the weighting).
+        const double ko = settings.depth_weighted ? noise.relative_variance(po.z()) : 1.0;
+        const double kc = settings.depth_weighted ? noise.relative_variance(pk.z()) : 1.0;
         const Eigen::Matrix3d C =
-            origin.covariances[std::size_t(p.o)] + R * cand.covariances[std::size_t(p.c)] * R.transpose();
+            ko * origin.covariances[std::size_t(p.o)] + kc * (R * cand.covariances[std::size_t(p.c)] * R.transpose());
         const Eigen::Matrix3d M = C.inverse();
         Eigen::Matrix<double, 3, 6> J;  // d(d)/d(omega, t) of d = q - (exp(x) T p)
         J << detail::skew(pc), -Eigen::Matrix3d::Identity();
         const Eigen::Matrix<double, 6, 3> JtM = J.transpose() * M;
-        H.noalias() += p.w * JtM * J;
-        g.noalias() += p.w * JtM * d;
+        H.noalias() += JtM * J;
+        g.noalias() += JtM * d;
       }
       const auto x = detail::solve_normal_equations(H, g);
       if (!x) return std::nullopt;

@@ -3,8 +3,8 @@
 // Settings of the ICP estimators: IcpSettings, the per-estimator settings and CovarianceSource.
 #pragma once
 
+#include <ifs/core/depth_noise_model.hpp>
 #include <ifs/registration/point_cloud.hpp>
-#include <ifs/registration/uncertainty.hpp>
 
 namespace ifs {
 
@@ -55,14 +55,15 @@ struct IcpSettings {
   /// `degenerate_dof` counts them. 0: degenerate geometry is invalid, as above.
   int max_degenerate_dof = 0;
   // ---- Kinect depth-noise weights ----
-  /// Weight each pair by 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2) with the axial noise
-  /// sigma(z) = depth_noise_base_m + depth_noise_m_per_m2 * (z - depth_noise_offset_m)^2
-  /// (Nguyen, Izadi and Lovell 2012), z the depth of each point in its own camera frame.
+  /// Weight each pair by the depth noise of its two points (z the depth of each in its own
+  /// camera frame, sigma(z) = depth_noise.axial_sigma_m): point-to-point and point-to-plane
+  /// ICP by 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2) (DepthNoiseModel::pair_weight);
+  /// GICP by scaling each point's plane covariance by its own sigma(z)^2 (relative to the
+  /// model's best range), so that a far point's surface counts less and, in a pair of a near
+  /// and a far point, the far one's covariance dominates the combined one.
   bool depth_weighted = false;
-  /// (The library's one axial model, DepthNoiseModel in registration/uncertainty.hpp.)
-  double depth_noise_base_m = DepthNoiseModel{}.base_m;
-  double depth_noise_m_per_m2 = DepthNoiseModel{}.m_per_m2;
-  double depth_noise_offset_m = DepthNoiseModel{}.offset_m;
+  /// The sensor's noise: the weights above and every result's information matrix.
+  DepthNoiseModel depth_noise;
   /// Clouds register_frames builds (both frames: point budget, sampling, normals).
   CloudSettings cloud;
 };

@@ -51,14 +51,6 @@ using PreparedCloud = BasicPreparedCloud<>;
 
 namespace detail {
 
-inline double depth_sigma_m(const IcpSettings& s, double z) {
-  DepthNoiseModel m;
-  m.base_m = s.depth_noise_base_m;
-  m.m_per_m2 = s.depth_noise_m_per_m2;
-  m.offset_m = s.depth_noise_offset_m;
-  return m.axial_sigma_m(z);
-}
-
 /// A matched pair: candidate point `c` and its nearest origin point `o`, with its weight.
 struct IcpPair {
   int c;
@@ -77,7 +69,6 @@ std::vector<IcpPair> icp_pairs(const PointCloud& origin, const Index& tree, cons
   const double max2 = max_distance_m * max_distance_m;
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();
-  const double s0 = s.depth_noise_base_m;
   if (hints) hints->resize(cand.size(), -1);
   for (std::size_t i = 0; i < cand.size(); ++i) {
     double d2 = 0.0;
@@ -93,11 +84,7 @@ std::vector<IcpPair> icp_pairs(const PointCloud& origin, const Index& tree, cons
       j = tree.nearest(R * cand.points[i] + t, max2, d2);
     }
     if (j < 0) continue;
-    double w = 1.0;
-    if (s.depth_weighted) {
-      const double sc = depth_sigma_m(s, cand.points[i].z()), so = depth_sigma_m(s, origin.points[std::size_t(j)].z());
-      w = 2.0 * s0 * s0 / (sc * sc + so * so);  // 1 at the sensor's best range, smaller beyond
-    }
+    const double w = s.depth_weighted ? s.depth_noise.pair_weight(cand.points[i].z(), origin.points[std::size_t(j)].z()) : 1.0;
     pairs.push_back(IcpPair{int(i), j, w});
   }
   return pairs;
@@ -196,7 +183,7 @@ inline Information6 icp_information(const PointCloud& origin, const PointCloud& 
   for (const IcpPair& p : pairs) {
     const Eigen::Vector3d q = T * cand.points[std::size_t(p.c)];
     const Eigen::Vector3d& o = origin.points[std::size_t(p.o)];
-    const double so = depth_sigma_m(s, o.z()), sc = depth_sigma_m(s, cand.points[std::size_t(p.c)].z());
+    const double so = s.depth_noise.axial_sigma_m(o.z()), sc = s.depth_noise.axial_sigma_m(cand.points[std::size_t(p.c)].z());
     const double w = 1.0 / (so * so + sc * sc);
     if (origin.has_normals() || origin.has_covariances()) {
       const Eigen::Vector3d n = origin.has_normals() ? Eigen::Vector3d(origin.normals[std::size_t(p.o)])

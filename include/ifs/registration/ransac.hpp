@@ -33,10 +33,11 @@ struct RansacSettings {
   int min_inliers = 12;              ///< fewer inliers is an invalid result
   double min_sample_spread_m = 0.01; ///< a sample whose 2nd principal extent is below this is degenerate
   int refit_rounds = 2;              ///< least-squares refits on the inliers (each re-selects them)
-  /// Weight the refit by the Kinect's axial depth noise, sigma(z) = depth_noise_m_per_m2 * z^2
-  /// (Khoshelham and Elberink 2012): w = 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2).
+  /// Weight the refit by the Kinect's axial depth noise (`noise`, below):
+  /// w = 1 / (sigma(z_origin)^2 + sigma(z_candidate)^2) (DepthNoiseModel::pair_weight).
+  /// (It had a model of its own before, sigma = 1.5 mm z^2 after Khoshelham and Elberink 2012;
+  /// the library has one now.)
   bool depth_weighted_refit = false;
-  double depth_noise_m_per_m2 = 0.0015;
   /// After the least-squares refit, iteratively reweighted SVD refits on the same inliers with
   /// Cauchy weights w = 1 / (1 + (r / robust_scale_m)^2): the inlier set (and count) stays the
   /// one the threshold defines, but residuals near the threshold pull less. 0 turns it off.
@@ -46,6 +47,7 @@ struct RansacSettings {
   /// (the largest one-sigma of registration_sigma under `noise`, in metres): inliers along a
   /// line or in one small far patch. 0: no such check (the papers' RANSAC).
   double max_translation_sigma_m = 0.0;
+  /// The sensor's depth noise: the weighted refit's weights and the result's information.
   DepthNoiseModel noise;
   std::uint64_t seed = 0x1f5eedULL;  ///< each estimate() starts from this seed: same input, same output
   /// Skip a sample whose pairs' distances differ between origin and candidate by more than twice
@@ -114,11 +116,7 @@ class RansacSvdEstimator {
     std::vector<double> weights;
     if (settings.depth_weighted_refit) {
       weights.resize(c.size());
-      const double k = settings.depth_noise_m_per_m2;
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        const double so = k * c.origin[i].z() * c.origin[i].z(), sc = k * c.candidate[i].z() * c.candidate[i].z();
-        weights[i] = 1.0 / (so * so + sc * sc + 1e-12);
-      }
+      for (std::size_t i = 0; i < c.size(); ++i) weights[i] = settings.noise.pair_weight(c.origin[i].z(), c.candidate[i].z());
     }
     for (int round = 0; round < settings.refit_rounds; ++round) {
       const auto refit = fit_rigid(c, &inl, weights.empty() ? nullptr : &weights);

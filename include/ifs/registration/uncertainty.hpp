@@ -10,8 +10,8 @@
 // had. The inlier count does not see it; the information matrix does.
 //
 // Model: each back-projected point p has the covariance of an RGB-D measurement, axial
-// sigma_z(z) along its viewing ray (DepthNoiseModel) and lateral sigma_lat = z * lateral_rad
-// across it; a pair (q origin, p candidate) with residual r = q - T p has covariance
+// sigma_z(z) along its viewing ray and lateral sigma_lat = z * lateral_rad across it (the
+// library's DepthNoiseModel, core/depth_noise_model.hpp); a pair (q origin, p candidate) with residual r = q - T p has covariance
 // S = C(q) + R C(p) R^T. With the motion perturbed on the left, T' = exp(xi) T, xi = (omega, v),
 // dr/dxi = -[-[T p]x, I], and the information is H = sum_i J_i^T S_i^-1 J_i (6x6, order
 // omega then v; Gauss-Newton's approximation at the estimate). Its inverse is the covariance
@@ -26,32 +26,12 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include <ifs/core/depth_noise_model.hpp>
 #include <ifs/core/pose.hpp>
 #include <ifs/registration/rigid.hpp>
 #include <ifs/registration/rigid_result.hpp>
 
 namespace ifs {
-
-/// Noise of an RGB-D camera's back-projected points. Axial (along the viewing ray):
-/// sigma_z(z) = base_m + m_per_m2 * (z - offset_m)^2 (Nguyen, Izadi and Lovell 2012, Kinect v1;
-/// 1.2 mm at 0.4 m, 8 mm at 2 m, 2.1 cm at 3.5 m); lateral: z * lateral_rad (keypoint
-/// localisation, about one pixel at the Kinect's 525 px focal length).
-struct DepthNoiseModel {
-  double base_m = 0.0012;
-  double m_per_m2 = 0.0019;
-  double offset_m = 0.4;
-  double lateral_rad = 1.0 / 525.0;
-
-  double axial_sigma_m(double z) const { return base_m + m_per_m2 * (z - offset_m) * (z - offset_m); }
-  /// The covariance of a point p [m] in its camera's frame.
-  Eigen::Matrix3d point_covariance(const Eigen::Vector3d& p) const {
-    const double n = p.norm();
-    const Eigen::Vector3d u = n > 0.0 ? Eigen::Vector3d(p / n) : Eigen::Vector3d::UnitZ();
-    const double sa = axial_sigma_m(p.z()), sl = std::abs(p.z()) * lateral_rad;
-    const Eigen::Matrix3d uu = u * u.transpose();
-    return sa * sa * uu + sl * sl * (Eigen::Matrix3d::Identity() - uu);
-  }
-};
 
 /// The information matrix of T_origin_candidate fitted to the correspondences `inliers` of `c`
 /// (origin = T * candidate), in the left-perturbation coordinates (omega, v) described above.

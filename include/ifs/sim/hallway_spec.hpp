@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <ifs/core/camera.hpp>
+#include <ifs/core/depth_noise_model.hpp>
 #include <ifs/core/error.hpp>
 
 namespace ifs::hallway {
@@ -87,10 +88,14 @@ struct KinectModel {
   double fps = 30.0;
   double min_depth_m = 0.5;  ///< no depth closer than this
   double max_depth_m = 4.5;  ///< nor further
-  bool depth_noise = true;   ///< sigma(z) = a + b (z - c)^2, then disparity quantisation
-  double noise_a_m = 0.0012;
-  double noise_b = 0.0019;
-  double noise_c_m = 0.4;
+  /// Axial depth noise sigma(z) = a + b (z - c)^2, then disparity quantisation: the
+  /// library's DepthNoiseModel (noise_model()), whose defaults these are, so that the frames
+  /// are as noisy as the registration and the depth-noise study assume. (Three fields rather
+  /// than a DepthNoiseModel member because `ifs synth` writes and scales them by these names.)
+  bool depth_noise = true;
+  double noise_a_m = DepthNoiseModel{}.base_m;
+  double noise_b = DepthNoiseModel{}.m_per_m2;
+  double noise_c_m = DepthNoiseModel{}.offset_m;
   /// Disparity-like quantisation: z is rounded to c / round(c / z), steps z^2 / c (1/8 px
   /// disparity, f 580 px, baseline 7.5 cm: c = 348 -> 2.9 mm at 1 m, 5.8 cm at 4.5 m). 0: off.
   double disparity_constant = 348.0;
@@ -107,6 +112,15 @@ struct KinectModel {
 
   PinholeIntrinsics intrinsics() const {
     return PinholeIntrinsics::from_fov(width, height, deg2rad(hfov_deg), deg2rad(vfov_deg));
+  }
+  /// The depth noise as the library's model (its lateral term the model's default: the
+  /// renderer adds none, the keypoints' own localisation error is the lateral noise).
+  DepthNoiseModel noise_model() const {
+    DepthNoiseModel m;
+    m.base_m = noise_a_m;
+    m.m_per_m2 = noise_b;
+    m.offset_m = noise_c_m;
+    return m;
   }
 };
 
