@@ -8,6 +8,7 @@
 #include <ifs/io/g2o.hpp>
 #include <ifs/io/keyframe_list.hpp>
 #include <ifs/io/line_reader.hpp>
+#include <ifs/io/marks.hpp>
 #include <ifs/io/mesh_ply.hpp>
 #include <ifs/io/redwood_log.hpp>
 #include <ifs/io/run_record.hpp>

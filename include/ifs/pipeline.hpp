@@ -9,6 +9,7 @@
 #include <ifs/pipeline/contracts.hpp>
 #include <ifs/pipeline/decorators.hpp>
 #include <ifs/pipeline/feature_store.hpp>
+#include <ifs/pipeline/frame_poses.hpp>
 #include <ifs/pipeline/frame_source.hpp>
 #include <ifs/pipeline/pipeline.hpp>
 #include <ifs/pipeline/point_map.hpp>

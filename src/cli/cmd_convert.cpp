@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // `ifs convert INPUT OUT.oni` and `ifs record OUT.oni`.
+#include <unistd.h>
+
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,12 +12,14 @@
 #include <CLI/CLI.hpp>
 
 #include <ifs/core/error.hpp>
+#include <ifs/io/marks.hpp>
 #ifdef IFS_HAVE_OPENNI2
 #include <ifs/openni2/oni.hpp>
 #endif
 
 #include "checks.hpp"
 #include "commands.hpp"
+#include "mark_log.hpp"
 #include "source_options.hpp"
 #include "subprocess.hpp"
 
@@ -70,12 +75,42 @@ void run_convert(const ConvertArgs& a) {
 struct RecordArgs {
   std::string output;
   std::size_t frames = 300;
+  std::string marks;
 };
+
+// The header of a marks log that `ifs record --marks` writes.
+[[maybe_unused]] std::string marks_header(const std::string& recording) {
+  return "marks logged while recording " + recording +
+         " (Enter pressed): the frame read then, counting depth frames from 0, and its device timestamp [s]\n"
+         "positions to add once surveyed: 'frame_index timestamp x y z', or give them to ifs eval waypoints "
+         "--positions\nframe_index timestamp";
+}
 
 void run_record(const RecordArgs& a) {
 #ifdef IFS_HAVE_OPENNI2
-  const std::size_t n = record_oni(a.output, a.frames);
-  std::printf("recorded %zu frames to %s\n", n, a.output.c_str());
+  // SIGINT / SIGTERM end the recording at the next frame (the way to end --frames 0): the file
+  // is closed and the marks written.
+  const InterruptGuard guard;
+  MarkLog log(STDIN_FILENO);
+  std::function<void(std::size_t, double)> on_frame;
+  if (!a.marks.empty()) {
+    std::printf("press Enter at each mark passed (%s)\n", a.marks.c_str());
+    std::fflush(stdout);
+    on_frame = [&log](std::size_t i, double t) {
+      if (log.poll(i, t) > 0) std::fprintf(stderr, "mark %zu at frame %zu\n", log.marks().size(), i);
+    };
+  }
+  std::size_t n = 0;
+  try {
+    n = record_oni(a.output, a.frames, [] { return InterruptGuard::caught() != 0; }, on_frame);
+  } catch (...) {
+    if (!a.marks.empty() && !log.marks().empty()) write_marks(a.marks, log.marks(), marks_header(a.output));
+    throw;
+  }
+  if (!a.marks.empty()) write_marks(a.marks, log.marks(), marks_header(a.output));
+  std::printf("recorded %zu frames to %s%s\n", n, a.output.c_str(),
+              InterruptGuard::caught() ? (" (stopped by " + signal_name(InterruptGuard::caught()) + ")").c_str() : "");
+  if (!a.marks.empty()) std::printf("logged %zu marks to %s\n", log.marks().size(), a.marks.c_str());
 #else
   no_openni2("ifs record");
 #endif
@@ -100,6 +135,10 @@ void add_record_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("record", "Record a live OpenNI2 device (Kinect) to an .oni file");
   cmd->add_option("OUTPUT", args->output, "The .oni file to write")->required();
   cmd->add_option("--frames", args->frames, "Frames to record (0: until interrupted)")->check(whole());
+  cmd->add_option("--marks", args->marks,
+                  "Log marks to this file: each line typed on stdin (Enter pressed) while recording logs the current "
+                  "frame index and timestamp ('frame_index timestamp' per line, for ifs eval waypoints once the "
+                  "marks' positions are known)");
   cmd->callback([args] { run_record(*args); });
 }
 

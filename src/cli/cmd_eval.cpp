@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// `ifs eval ape|rpe GT EST` and `ifs eval waypoints WAYPOINTS EST`: trajectory metrics
+// `ifs eval ape|rpe GT EST` and `ifs eval waypoints MARKS EST`: trajectory metrics
 // (definitions in ifs/eval/metrics.hpp); `ifs eval mesh EST.ply REF.ply|--hallway DIR`: model
 // distances (ifs/eval/mesh_distance.hpp).
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -26,10 +27,13 @@
 #include <ifs/core/error.hpp>
 #include <ifs/eval/mesh_distance.hpp>
 #include <ifs/eval/metrics.hpp>
+#include <ifs/eval/waypoints.hpp>
 #include <ifs/io/mesh_ply.hpp>
 #include <ifs/mapping/tsdf.hpp>
 #include <ifs/sim/hallway_spec.hpp>
 #include <ifs/io/line_reader.hpp>
+#include <ifs/io/marks.hpp>
+#include <ifs/io/run_record.hpp>
 #include <ifs/io/tum_io.hpp>
 
 #include "checks.hpp"
@@ -305,44 +309,92 @@ void run_rpe(const RpeArgs& a) {
   print_stats("rotation", r.rotation_deg, "deg");
 }
 
-std::vector<Waypoint> read_waypoints(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open waypoint file");
-  std::vector<Waypoint> w;
-  LineReader lines(in);
-  for (std::string line; lines.next(line);) {
-    const std::size_t lineno = lines.line_number();
-    const auto f = detail::split_fields(line);
-    if (f.size() != 4) throw InputError(path, "expected 'frame_index x y z', found " + std::to_string(f.size()) + " fields", lineno);
-    double v[4];
-    for (int k = 0; k < 4; ++k)
-      if (!detail::parse_double(f[std::size_t(k)], v[k]))
-        throw InputError(path, "field " + std::to_string(k + 1) + " is not a number: '" + f[std::size_t(k)] + "'", lineno);
-    if (v[0] < 0 || v[0] != std::floor(v[0])) throw InputError(path, "frame index is not a whole number >= 0", lineno);
-    w.push_back({long(v[0]), {v[1], v[2], v[3]}});
+struct WaypointArgs : CommonArgs {
+  std::string positions;
+};
+
+// EST of `ifs eval waypoints`: a run folder (its frames.tum, and frames.csv's frame index ->
+// timestamp) or a TUM file (no frame times: the marks' timestamps, else index / fps).
+struct WaypointEstimate {
+  Trajectory poses;
+  std::map<std::size_t, double> frame_times;
+};
+
+WaypointEstimate read_waypoint_estimate(const std::string& est) {
+  WaypointEstimate e;
+  std::error_code ec;
+  if (!fs::is_directory(est, ec)) {
+    e.poses = read_estimate(est);
+    return e;
   }
-  if (w.empty()) throw InputError(path, "no waypoints");
-  return w;
+  const RunRecord rec = read_run_record(est);
+  if (!rec.frame_trajectory)
+    throw InputError((fs::path(est) / "frames.tum").string(),
+                     "missing: a run folder from before frames.tum (run schema " + std::to_string(rec.schema_version) +
+                         "); run ifs run again, or give its trajectory.tum");
+  e.poses = *rec.frame_trajectory;
+  for (const FrameRecord& f : rec.frames) e.frame_times[f.frame_index] = f.timestamp_s;
+  return e;
 }
 
-void run_waypoints(const CommonArgs& a) {
+void run_waypoints(const WaypointArgs& a) {
   const EvalOptions o = make_options(a);
-  const auto wp = read_waypoints(a.gt);
-  const Trajectory est = read_estimate(a.est);
-  const WaypointResult r = waypoint_error(wp, est, a.fps, o.align, a.est);
-  if (!a.save_aligned.empty()) write_tum(a.save_aligned, apply_alignment(est, r.alignment));
-  if (!a.plot.empty()) write_plot(a.plot, r.waypoint_m, r.estimate_aligned_m, r.errors_m, "waypoint error [m]");
+  std::vector<Mark> marks = read_marks(a.gt);
+  if (!a.positions.empty()) {
+    const std::vector<Eigen::Vector3d> p = read_mark_positions(a.positions);
+    for (const Mark& m : marks)
+      if (m.position) throw InputError(a.gt, "the marks carry positions already: give --positions for a log without them");
+    if (p.size() != marks.size())
+      throw InputError(a.positions, std::to_string(p.size()) + " positions for the " + std::to_string(marks.size()) +
+                                        " marks of " + a.gt);
+    for (std::size_t k = 0; k < marks.size(); ++k) marks[k].position = p[k];
+  }
+  const WaypointEstimate est = read_waypoint_estimate(a.est);
+  WaypointOptions wo;
+  wo.align = o.align;
+  wo.fps = a.fps;
+  wo.est_name = a.est;
+  wo.marks_name = a.positions.empty() ? a.gt : a.positions;
+  const WaypointDeviation r = waypoint_deviation(marks, est.poses, est.frame_times, wo);
+  std::vector<Eigen::Vector3d> real, aligned;
+  std::vector<double> err;
+  for (const MarkDeviation& m : r.marks) real.push_back(m.position_m), aligned.push_back(m.estimate_m), err.push_back(m.error_m);
+  if (!a.save_aligned.empty()) write_tum(a.save_aligned, apply_alignment(est.poses, r.alignment));
+  if (!a.plot.empty()) write_plot(a.plot, real, aligned, err, "waypoint error [m]");
+  const char* matching = est.frame_times.empty() ? "the marks' timestamps or frame index / fps" : "the run's frame times";
   if (a.json) {
     nlohmann::json j = result_json(r.translation, nullptr, r.alignment, o.align);
     j["metric"] = "waypoints";
-    j["waypoints"] = wp.size();
-    j["unmatched"] = r.unmatched;
+    j["waypoints"] = marks.size();
+    j["unmatched"] = r.unmatched.size();
+    j["cumulated_m"] = r.cumulated_m;
+    j["matched_by"] = matching;
+    nlohmann::json list = nlohmann::json::array();
+    for (const MarkDeviation& m : r.marks)
+      list.push_back({{"mark", m.mark + 1},
+                      {"frame_index", m.frame_index},
+                      {"timestamp_s", m.timestamp_s},
+                      {"position_m", {m.position_m.x(), m.position_m.y(), m.position_m.z()}},
+                      {"estimate_m", {m.estimate_m.x(), m.estimate_m.y(), m.estimate_m.z()}},
+                      {"error_m", m.error_m}});
+    j["marks"] = list;
+    nlohmann::json missing = nlohmann::json::array();
+    for (const std::size_t k : r.unmatched) missing.push_back({{"mark", k + 1}, {"frame_index", marks[k].frame_index}});
+    j["unmatched_marks"] = missing;
     std::cout << j.dump(2) << '\n';
     return;
   }
-  std::printf("waypoints: %zu of %zu matched, alignment %s, scale %.6f\n", r.matched.size(), wp.size(),
-              align_name(o.align), r.alignment.scale);
-  print_stats("position error", r.translation, "m");
+  std::printf("waypoints: %zu of %zu marks matched (by %s), alignment %s, scale %.6f\n", r.marks.size(), marks.size(),
+              matching, align_name(o.align), r.alignment.scale);
+  std::printf("  mark  frame   time [s]   error [m]   mark x y z [m]                 estimate x y z [m]\n");
+  for (const MarkDeviation& m : r.marks)
+    std::printf("  %4zu %6zu %10.3f %11.4f   %9.4f %9.4f %9.4f   %9.4f %9.4f %9.4f\n", m.mark + 1, m.frame_index,
+                m.timestamp_s, m.error_m, m.position_m.x(), m.position_m.y(), m.position_m.z(), m.estimate_m.x(),
+                m.estimate_m.y(), m.estimate_m.z());
+  for (const std::size_t k : r.unmatched)
+    std::printf("  %4zu %6zu   no estimated pose at this frame\n", k + 1, marks[k].frame_index);
+  std::printf("cumulated deviation %.4f m, mean %.4f m, rmse %.4f m, max %.4f m\n", r.cumulated_m, r.translation.mean,
+              r.translation.rmse, r.translation.max);
 }
 
 // ---- models ---------------------------------------------------------------------------------
@@ -481,9 +533,19 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str();
   c->callback([rpe] { run_rpe(*rpe); });
 
-  auto wp = std::make_shared<CommonArgs>();
-  c = eval->add_subcommand("waypoints", "Error at known positions: WAYPOINTS lines 'frame_index x y z'");
-  add_common(*c, *wp, "WAYPOINTS", "Waypoint file: 'frame_index x y z' per line, '#' comments", false);
+  auto wp = std::make_shared<WaypointArgs>();
+  c = eval->add_subcommand("waypoints",
+                           "Error at marks passed while recording (the evaluation paper's measure): per mark, and the "
+                           "cumulated deviation (their sum), mean, RMSE and max");
+  add_common(*c, *wp, "MARKS",
+             "Marks file, one mark per line ('#' comments): 'frame_index timestamp x y z' (ifs synth hallway's "
+             "marks.txt), 'frame_index timestamp' (ifs record --marks; positions from --positions) or 'frame_index x y z'",
+             false);
+  c->get_option("EST")->description(
+      "A run folder (its frames.tum, a pose for every frame; marks matched by frame index through its frames.csv) "
+      "or a TUM file (marks matched by their timestamps, else by frame index / --fps)");
+  c->add_option("--positions", wp->positions,
+                "The marks' surveyed positions, 'x y z' per line, the k-th line the k-th mark's (for MARKS without them)");
   c->callback([wp] { run_waypoints(*wp); });
 
   auto mesh = std::make_shared<MeshEvalArgs>();

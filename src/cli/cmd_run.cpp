@@ -45,6 +45,7 @@ void write_outputs(const RunArgs& a, const OdometryRun& run, const FrameSource& 
   rec.trajectory = run.trajectory;
   for (const auto& k : run.keyframes) rec.keyframes.push_back(keyframe_row(k));
   rec.frames = run.frames;
+  rec.frame_trajectory = run.frame_trajectory;
   rec.windows = run.windows;
   rec.breaks = run.breaks;
   if (a.config.full_matrix) {
@@ -202,13 +203,27 @@ void check_run_arguments(const std::vector<std::string>& args) {
   }
 }
 
+std::string run_option_type(const std::string& name) {
+  CLI::App app;
+  add_run(app, true);
+  const CLI::Option* o = nullptr;
+  try {
+    o = app.get_subcommand("run")->get_option(name);
+  } catch (const CLI::OptionNotFound&) {
+    throw InvalidArgument("ifs run has no option " + name);
+  }
+  if (o->get_expected_min() == 0) return "";  // a flag
+  const std::string t = o->get_type_name();
+  return t.substr(0, t.find(':'));
+}
+
 namespace {
 
 void add_run(CLI::App& app, bool dry) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Visual odometry with the Intelligent Frame Selector: trajectory, keyframes, map");
   cmd->add_option("INPUT", a->input, "Data-set folder (7-Scenes, TUM, pose list) or .oni file")->required();
-  cmd->add_option("--out", a->out_dir, "Output folder (trajectory.tum, odometry.tum, keyframes.txt, frames.csv, windows.csv, loops.csv, graph.g2o, map.ply, run.json)")
+  cmd->add_option("--out", a->out_dir, "Output folder (trajectory.tum, odometry.tum, keyframes.txt, frames.csv, frames.tum (a pose for every frame), windows.csv, loops.csv, graph.g2o, map.ply, run.json)")
       ->required();
   cmd->add_option_function<std::string>(
          "--preset", [a](const std::string& name) { a->config = apply_preset(a->config, name); },
@@ -297,7 +312,10 @@ void add_run(CLI::App& app, bool dry) {
                 "right; may change a registration where such a sample's hypothesis had the most inliers)");
   cmd->add_option("--min-inliers", a->config.min_inliers, "Inliers for a valid registration")->capture_default_str()
       ->check(whole(3, 1e6));
-  cmd->add_flag("--depth-weighted", a->config.depth_weighted, "Weight the least-squares refit by Kinect depth noise (z^2)");
+  cmd->add_flag("--depth-weighted", a->config.depth_weighted,
+                "Weight registrations by the Kinect depth-noise model (axial sigma = a + b (z - c)^2): "
+                "RANSAC's least-squares refit, ICP and point-to-plane ICP per pair, GICP's covariances per point "
+                "(and so the hybrid's and auto's refinement)");
   cmd->add_option("--robust-scale", a->config.robust_scale_m, "Cauchy scale [m] of a reweighted refit on the inliers (0: off)")
       ->capture_default_str()
       ->check(non_negative(10.0));
@@ -354,7 +372,8 @@ void add_run(CLI::App& app, bool dry) {
                  "IFS verification: witness frames tried per candidate at most")
       ->capture_default_str()
       ->check(whole(1, 1000));
-  cmd->add_option("--keyframes", a->config.keyframes_file, "Frame indices for --selector manual, one per line");
+  cmd->add_option("--keyframes", a->config.keyframes_file,
+                  "Frame indices for --selector manual, one per line (ifs pick writes one)");
   cmd->add_option("--sharpness-level", a->config.sharpness_level, "Factor on the window's mean sharpness (--selector sharpness)")
       ->capture_default_str()
       ->check(non_negative(1000.0));

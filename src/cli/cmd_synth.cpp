@@ -28,6 +28,7 @@
 #include <ifs/core/error.hpp>
 #include <ifs/core/threads.hpp>
 #include <ifs/sim/hallway.hpp>
+#include <ifs/io/marks.hpp>
 #include <ifs/io/tum_io.hpp>
 
 #include "checks.hpp"
@@ -45,6 +46,7 @@ struct SynthHallwayArgs {
   std::string trial = "slow1";
   std::optional<double> speed;
   double length_m = 44.0;
+  double mark_spacing_m = 4.0;
   std::uint64_t seed = 1;
   int subframes = hallway::KinectModel{}.subframes;
   double exposure_ms = hallway::KinectModel{}.exposure_s * 1000.0;
@@ -329,6 +331,18 @@ void run_synth_hallway(const SynthHallwayArgs& a) {
   nlohmann::json kj = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height}};
   write_text(out / "intrinsics.json", kj.dump(2) + "\n");
   write_text(out / "hallway.json", describe(trial, n, a.variant).dump(2) + "\n");
+  {
+    std::vector<Mark> marks;
+    for (const std::size_t i : trial.mark_frames(a.mark_spacing_m))
+      marks.push_back({i, trial.frame_time(i), Eigen::Vector3d(poses[i].translation())});
+    std::ostringstream h;
+    h << "tape marks every " << a.mark_spacing_m << " m along the walk (x = 0, " << a.mark_spacing_m
+      << ", ... m), synthetic hallway trial " << trial.name << ", seed " << trial.seed << "\n"
+      << "frame_index: the first frame at or past the mark; x y z: the exact ground-truth camera position at that "
+         "frame (groundtruth.txt's), hallway frame [m]\n"
+      << "frame_index timestamp x y z";
+    write_marks(out / "marks.txt", marks, h.str());
+  }
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (!a.quiet)
@@ -346,13 +360,19 @@ void add_synth_command(CLI::App& app) {
   CLI::App* cmd = synth->add_subcommand(
       "hallway", "The IFS paper's canine hallway trials (Table 1) as a TUM folder: a plain hallway, a Kinect on a "
                  "dog's harness looking up and back, gait roll, motion blur over the exposure");
-  cmd->add_option("--out", a->out_dir, "Output folder (rgb.txt, depth.txt, groundtruth.txt, intrinsics.json, hallway.json)")
+  cmd->add_option("--out", a->out_dir, "Output folder (rgb.txt, depth.txt, groundtruth.txt, intrinsics.json, hallway.json, marks.txt)")
       ->required();
   cmd->add_option("--trial", a->trial, "slow1 | slow2 | medium1 | medium2 | fast1 | fast2 | cart")
       ->capture_default_str()
       ->check(CLI::IsMember({"slow1", "slow2", "medium1", "medium2", "fast1", "fast2", "cart"}));
   cmd->add_option("--speed", a->speed, "Custom dog speed [m/s] instead of a trial's")->check(positive());
   cmd->add_option("--length", a->length_m, "Distance walked [m]")->capture_default_str()->check(positive());
+  cmd->add_option("--mark-spacing", a->mark_spacing_m,
+                  "Tape marks on the floor every so many metres along the walk, the first at the start: marks.txt "
+                  "gives each one's frame (the first at or past it) and the exact camera position there, for ifs eval "
+                  "waypoints")
+      ->capture_default_str()
+      ->check(positive());
   cmd->add_option("--seed", a->seed, "Seed of the gait phase, textures and noise")->capture_default_str();
   cmd->add_option("--subframes", a->subframes, "Renders averaged over the exposure (1: no blur)")
       ->capture_default_str()

@@ -38,7 +38,15 @@ namespace {
 constexpr const char* kTrajectoryHeader = "# ifs run: keyframe poses T_world_camera, selector ";
 constexpr const char* kKeyframesHeader =
     "# frame_index timestamp_s segment inliers_to_reference rmse_m path reference_frame sigma_m piece";
-constexpr const char* kFramesHeader = "index,timestamp,inliers,valid,selected,sharpness,features,segment";
+constexpr const char* kFramesHeader = "index,timestamp,inliers,valid,selected,sharpness,features,segment,pose";
+constexpr const char* kFramesHeaderV2 = "index,timestamp,inliers,valid,selected,sharpness,features,segment";  // schema <= 2
+constexpr const char* kFrameTrajectoryHeader =
+    "# ifs run: a pose T_world_camera for every frame placed; frames.csv's column pose says how:\n"
+    "#   keyframe: its final pose (trajectory.tum's line); registered: its own registration to its reference\n"
+    "#   keyframe composed with that keyframe's final pose; interpolated: no valid registration, SE(3)-interpolated\n"
+    "#   (translation linear, rotation slerp, by time) between the nearest placed frames of its segment;\n"
+    "#   none (no line): in no segment, or past the last placed frame of its segment\n"
+    "# timestamp tx ty tz qx qy qz qw\n";
 constexpr const char* kWindowsHeader = "origin,threshold,chosen,rule,local_maxima,histogram,checks,backtrack";
 constexpr const char* kMatrixHeader = "from,to,inliers";
 constexpr const char* kLoopsHeader = "from,to,source,score,inliers,overlap,accepted,join,removed,reason";
@@ -66,7 +74,7 @@ void write_frames(std::ostream& out, std::vector<FrameRecord> frames) {
   for (const auto& f : frames)
     out << f.frame_index << ',' << std::fixed << std::setprecision(6) << f.timestamp_s << ',' << f.inliers
         << ',' << int(f.valid) << ',' << int(f.selected) << ',' << std::setprecision(3) << f.sharpness << ','
-        << f.features << ',' << f.segment << '\n';
+        << f.features << ',' << f.segment << ',' << placement_name(f.placement) << '\n';
 }
 
 void write_windows(std::ostream& out, const std::vector<WindowRecord>& windows) {
@@ -185,8 +193,10 @@ std::ifstream open_for_reading(const fs::path& file) {
   return in;
 }
 
-/// A CSV run file: the header line, then one row per line.
-void read_csv(const fs::path& file, const std::string& header, const std::function<void(const Row&)>& each) {
+/// A CSV run file: the header line (`header`, or one of `older` of earlier schemas, whose rows
+/// then have its columns), then one row per line.
+void read_csv(const fs::path& file, const std::string& header, const std::function<void(const Row&)>& each,
+              const std::vector<std::string>& older = {}) {
   std::ifstream in = open_for_reading(file);
   LineReader lines(in, LineReader::Comments::kKeep);
   const auto next = [&](std::string& line) {
@@ -195,10 +205,11 @@ void read_csv(const fs::path& file, const std::string& header, const std::functi
     return true;
   };
   std::string line;
-  if (!next(line) || line != header)
+  const bool read = next(line);
+  if (!read || (line != header && std::find(older.begin(), older.end(), line) == older.end()))
     throw InputError(file.string(), "expected the header '" + header + "'",
                      std::max<std::size_t>(lines.line_number(), 1));
-  const std::vector<std::string> names = split(header, ',');
+  const std::vector<std::string> names = split(line, ',');
   while (next(line)) each(Row(file.string(), lines.line_number(), names, split(line, ',')));
 }
 
@@ -239,6 +250,12 @@ FrameRecord frame_of(const Row& r) {
   f.sharpness = r.real(5);
   f.features = r.index(6);
   f.segment = r.signed_int(7);
+  if (r.size() > 8) {
+    for (auto p : {FramePlacement::kKeyframe, FramePlacement::kRegistered, FramePlacement::kInterpolated,
+                   FramePlacement::kNone})
+      if (r.text(8) == placement_name(p)) f.placement = p;
+    if (r.text(8) != placement_name(f.placement)) r.bad(8, "keyframe, registered, interpolated or none", r.text(8));
+  }
   return f;
 }
 
@@ -378,6 +395,16 @@ AteSummary ate_of(const JsonReader& r, const json& a, const std::string& where) 
                     r.get<std::size_t>(a, "pairs", where), r.get<std::string>(a, "alignment", where)};
 }
 
+/// A "times.registration" / "times.refinement" object: the sums it is kept as (the mean and
+/// standard deviation beside them are derived).
+DurationStats duration_stats_of(const JsonReader& r, const json& a, const std::string& where) {
+  DurationStats d;
+  d.count = r.get<std::size_t>(a, "count", where);
+  d.sum_s = r.get<double>(a, "sum_s", where);
+  d.sum_sq_s2 = r.get<double>(a, "sum_sq_s2", where);
+  return d;
+}
+
 /// run.json into the record: everything but the files' rows.
 void read_run_json(const fs::path& file, RunRecord& rec) {
   const json j = parse_json_file(file);
@@ -428,6 +455,9 @@ void read_run_json(const fs::path& file, RunRecord& rec) {
   rec.stages.matching_s = r.get<double>(t, "matching_s", "times.");
   rec.stages.ransac_s = r.get<double>(t, "ransac_s", "times.");
   rec.stages.selection_s = r.get<double>(t, "selection_s", "times.");
+  // (absent from the run.json of older builds: no per-registration figures)
+  if (t.contains("registration")) rec.stages.registration = duration_stats_of(r, t["registration"], "times.registration.");
+  if (t.contains("refinement")) rec.stages.refinement = duration_stats_of(r, t["refinement"], "times.refinement.");
   rec.summary.fps = r.get<double>(t, "fps", "times.");
   rec.peak_rss_mb = r.get<double>(t, "peak_rss_mb", "times.");
 
@@ -533,6 +563,11 @@ void evaluate_against_ground_truth(RunRecord& rec, const Trajectory& gt) {
 }
 
 namespace {
+json duration_stats_json(const DurationStats& d) {
+  return {{"count", d.count}, {"mean_ms", 1e3 * d.mean_s()}, {"stddev_ms", 1e3 * d.stddev_s()},
+          {"sum_s", d.sum_s}, {"sum_sq_s2", d.sum_sq_s2}};
+}
+
 json ate_json(const AteSummary& a) {
   return {{"rmse_m", a.rmse_m}, {"mean_m", a.mean_m}, {"median_m", a.median_m},
           {"max_m", a.max_m},   {"pairs", a.pairs},   {"alignment", a.alignment}};
@@ -585,7 +620,9 @@ std::string run_json_text(const RunRecord& rec) {
                 {"ransac_s", rec.stages.ransac_s},
                 {"selection_s", rec.stages.selection_s},
                 {"fps", s.fps},
-                {"peak_rss_mb", rec.peak_rss_mb}};
+                {"peak_rss_mb", rec.peak_rss_mb},
+                {"registration", duration_stats_json(rec.stages.registration)},
+                {"refinement", duration_stats_json(rec.stages.refinement)}};
   if (rec.ate) j["ate"] = ate_json(*rec.ate);
   if (rec.ground_truth_path_m) j["ground_truth_path_m"] = *rec.ground_truth_path_m;
   if (rec.backend) {
@@ -609,7 +646,7 @@ std::string run_json_text(const RunRecord& rec) {
 }
 
 const std::vector<std::string>& run_output_names() {
-  static const std::vector<std::string> names = {"trajectory.tum", "odometry.tum", "keyframes.txt", "frames.csv",
+  static const std::vector<std::string> names = {"trajectory.tum", "odometry.tum", "keyframes.txt", "frames.csv", "frames.tum",
                                                  "windows.csv",    "matrix.csv",   "loops.csv",     "graph.g2o",
                                                  "map.ply",        "mesh.ply",     "run.json"};
   return names;
@@ -618,7 +655,9 @@ const std::vector<std::string>& run_output_names() {
 namespace {
 // The files write_run_record writes for `rec`, then the caller's.
 std::vector<std::string> files_of(const RunRecord& rec) {
-  std::vector<std::string> f = {"trajectory.tum", "keyframes.txt", "frames.csv", "windows.csv"};
+  std::vector<std::string> f = {"trajectory.tum", "keyframes.txt", "frames.csv"};
+  if (rec.frame_trajectory) f.push_back("frames.tum");
+  f.push_back("windows.csv");
   if (rec.matrix) f.push_back("matrix.csv");
   if (rec.odometry) f.push_back("odometry.tum");
   if (rec.loops) f.push_back("loops.csv");
@@ -645,6 +684,11 @@ void write_run_record(const std::string& dir_name, const RunRecord& rec) {
   });
   write_file(dir / "keyframes.txt", [&](std::ostream& out) { write_keyframes(out, rec.keyframes); });
   write_file(dir / "frames.csv", [&](std::ostream& out) { write_frames(out, rec.frames); });
+  if (rec.frame_trajectory)
+    write_file(dir / "frames.tum", [&](std::ostream& out) {
+      out << kFrameTrajectoryHeader;
+      write_tum(out, *rec.frame_trajectory);
+    });
   write_file(dir / "windows.csv", [&](std::ostream& out) { write_windows(out, rec.windows); });
   if (rec.matrix)
     write_file(dir / "matrix.csv", [&](std::ostream& out) {
@@ -685,7 +729,12 @@ RunRecord read_run_record(const std::string& dir_name) {
   read_run_json(dir / "run.json", rec);
   rec.trajectory = read_trajectory(dir / "trajectory.tum", rec.selector);
   rec.keyframes = read_keyframes(dir / "keyframes.txt");
-  read_csv(dir / "frames.csv", kFramesHeader, [&](const Row& r) { rec.frames.push_back(frame_of(r)); });
+  read_csv(dir / "frames.csv", kFramesHeader, [&](const Row& r) { rec.frames.push_back(frame_of(r)); },
+           {kFramesHeaderV2});
+  if (fs::exists(dir / "frames.tum")) {
+    std::ifstream in = open_for_reading(dir / "frames.tum");
+    rec.frame_trajectory = read_tum(in, (dir / "frames.tum").string());
+  }
   read_csv(dir / "windows.csv", kWindowsHeader, [&](const Row& r) { rec.windows.push_back(window_of(r)); });
   if (fs::exists(dir / "matrix.csv")) {
     rec.matrix.emplace();

@@ -347,6 +347,16 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
         rec.map->add(keyframe_frames[i], b.graph.nodes[i].T_world_camera);
     b.seconds = backend_s + seconds_since(t0);
   }
+  {
+    // Every frame at the keyframes' final poses (the back-end's nodes, when it ran).
+    std::vector<KeyframePose> final_poses;
+    if (rec.backend)
+      for (const auto& n : rec.backend->graph.nodes) final_poses.push_back({n.frame_index, n.T_world_camera});
+    else
+      for (std::size_t i = 0; i < rec.keyframes.size() && i < rec.trajectory.size(); ++i)
+        final_poses.push_back({rec.keyframes[i].frame.index, rec.trajectory[i].T_world_camera});
+    rec.frame_trajectory = place_frames(rec.frames, final_poses);
+  }
   if (mesh) {
     std::vector<Pose> poses;
     for (const auto& kp : rec.trajectory) poses.push_back(kp.T_world_camera);

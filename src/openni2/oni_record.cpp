@@ -41,7 +41,8 @@ struct LiveSession {
   }
 };
 
-std::size_t record_here(const std::string& path, std::size_t frame_count, const std::function<bool()>& stop) {
+std::size_t record_here(const std::string& path, std::size_t frame_count, const std::function<bool()>& stop,
+                        const std::function<void(std::size_t, double)>& on_frame) {
   oni_detail::ensure_openni();
   openni::Array<openni::DeviceInfo> devices;
   openni::OpenNI::enumerateDevices(&devices);
@@ -90,16 +91,19 @@ std::size_t record_here(const std::string& path, std::size_t frame_count, const 
       throw std::runtime_error("the OpenNI2 device sent no depth frame for " + std::to_string(kLiveFrameTimeoutMs / 1000) +
                                " s after " + std::to_string(n) + " frames");
     openni::VideoFrameRef f;
-    if (s.depth.readFrame(&f) == openni::STATUS_OK) ++n;
+    if (s.depth.readFrame(&f) != openni::STATUS_OK) continue;
+    if (on_frame) on_frame(n, double(f.getTimestamp()) * 1e-6);  // OpenNI's microseconds
+    ++n;
   }
   return n;
 }
 
 }  // namespace
 
-std::size_t record_oni(const std::string& path, std::size_t frame_count, const std::function<bool()>& stop) {
+std::size_t record_oni(const std::string& path, std::size_t frame_count, const std::function<bool()>& stop,
+                       const std::function<void(std::size_t, double)>& on_frame) {
   std::size_t n = 0;
-  oni_detail::run_on_playback_thread([&] { n = record_here(path, frame_count, stop); });
+  oni_detail::run_on_playback_thread([&] { n = record_here(path, frame_count, stop, on_frame); });
   return n;
 }
 

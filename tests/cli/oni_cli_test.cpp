@@ -84,12 +84,13 @@ TEST(OniCli, ConvertOniToOniUncompressed) {
 }
 
 TEST(OniCli, RecordWithoutADeviceFailsClearly) {
-  const fs::path out = scratch("oni-cli-record") / "live.oni";
-  const CliResult r = run_ifs("record " + q(out) + " --frames 5", 60);
+  const fs::path out = scratch("oni-cli-record") / "live.oni", marks = out.parent_path() / "marks.txt";
+  const CliResult r = run_ifs("record " + q(out) + " --frames 5 --marks " + q(marks) + " </dev/null", 60);
   if (r.exit_code == 0) GTEST_SKIP() << "a live OpenNI2 device is connected: " << r.out;
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(has(r.err, "ifs: error: no OpenNI2 device found: connect a Kinect")) << r.err;
   EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(marks));  // no mark was logged: no marks file
 }
 
 }  // namespace

@@ -115,8 +115,8 @@ void expect_full_disk_error(const std::string& args, const std::string& file) {
 }
 
 TEST(WriteErrors, EveryOutputOfRunIsCheckedAndNamed) {
-  for (const std::string file : {"trajectory.tum", "keyframes.txt", "frames.csv", "windows.csv", "matrix.csv", "run.json",
-                                 "map.ply"})
+  for (const std::string file : {"trajectory.tum", "keyframes.txt", "frames.csv", "frames.tum", "windows.csv", "matrix.csv",
+                                 "run.json", "map.ply"})
     expect_full_disk_error("run " + q(data("7scenes-seq")) + " --last 19 --full-matrix" +
                                (file == "map.ply" ? " --model cloud" : " --no-map"),
                            file);
@@ -153,7 +153,8 @@ TEST(StaleOutputs, AReusedFolderKeepsNoOutputOfAnEarlierRun) {
   EXPECT_TRUE(fs::is_directory(out / "mine"));
   const nlohmann::json j = nlohmann::json::parse(slurp(out / "run.json"));
   const std::vector<std::string> files = j["files"];
-  EXPECT_EQ(files, (std::vector<std::string>{"trajectory.tum", "keyframes.txt", "frames.csv", "windows.csv", "run.json"}));
+  EXPECT_EQ(files, (std::vector<std::string>{"trajectory.tum", "keyframes.txt", "frames.csv", "frames.tum", "windows.csv",
+                                            "run.json"}));
   for (const auto& f : files) EXPECT_TRUE(fs::exists(out / f)) << f;
   // And the other way: the earlier run's files are written again when asked for.
   ASSERT_EQ(run_ifs(run + " --model mesh").exit_code, 0);

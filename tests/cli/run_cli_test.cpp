@@ -124,6 +124,8 @@ fs::path expect_the_same_output_on_one_and_two_threads(const std::string& name, 
   EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum"));
   EXPECT_EQ(slurp(a / "graph.g2o"), slurp(b / "graph.g2o"));
   EXPECT_EQ(slurp(a / "keyframes.txt"), slurp(b / "keyframes.txt"));
+  EXPECT_EQ(slurp(a / "frames.tum"), slurp(b / "frames.tum"));  // a pose for every frame
+  EXPECT_EQ(slurp(a / "frames.csv"), slurp(b / "frames.csv"));
   return a;
 }
 

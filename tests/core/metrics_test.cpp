@@ -13,6 +13,7 @@
 
 #include <ifs/eval/coverage.hpp>
 #include <ifs/eval/metrics.hpp>
+#include <ifs/eval/waypoints.hpp>
 #include <ifs/io/redwood_log.hpp>
 #include <ifs/io/tum_io.hpp>
 

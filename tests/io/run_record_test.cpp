@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -45,6 +46,21 @@ Pose pose(double x, double y, double z, const Eigen::Quaterniond& q) {
   return P;
 }
 
+/// A frames.csv row's record (the fields the file holds but the pose column).
+FrameRecord frame_record(std::size_t index, double t, int inliers, bool valid, bool selected, double sharpness,
+                         std::size_t features, int segment) {
+  FrameRecord f;
+  f.frame_index = index;
+  f.timestamp_s = t;
+  f.inliers = inliers;
+  f.valid = valid;
+  f.selected = selected;
+  f.sharpness = sharpness;
+  f.features = features;
+  f.segment = segment;
+  return f;
+}
+
 /// A record from exactly known values (every number is exact at the precision its file prints).
 RunRecord known_record() {
   RunRecord r;
@@ -60,9 +76,14 @@ RunRecord known_record() {
                  {4, 0.125, 0, 30, 0.0125, "ransac", 0, 0.025, 0},
                  {10, 0.375, 1, 0, 0.0, "start", std::nullopt, std::nullopt, 0}};
   // Out of order: frames.csv is sorted by frame index.
-  r.frames = {{2, 0.0625, 40, true, false, 12.5, 300, 0},
-              {0, 0.0, -1, false, true, 101.25, 500, 0},
-              {1, 0.03125, 50, true, false, 99.0, 420, -1}};
+  r.frames = {frame_record(2, 0.0625, 40, true, false, 12.5, 300, 0),
+              frame_record(0, 0.0, -1, false, true, 101.25, 500, 0),
+              frame_record(1, 0.03125, 50, true, false, 99.0, 420, -1)};
+  r.frames[0].placement = FramePlacement::kRegistered;
+  r.frames[1].placement = FramePlacement::kKeyframe;
+  r.frame_trajectory.emplace();
+  r.frame_trajectory->push_back(0.0, Pose::Identity());
+  r.frame_trajectory->push_back(0.0625, pose(0.25, 0.0, 0.5, Eigen::Quaterniond(1, 0, 0, 0)));
   WindowRecord w;
   w.origin_frame_index = 0;
   w.frame_indices = {1, 2, 3, 4};
@@ -100,6 +121,8 @@ RunRecord known_record() {
   r.stages.selection_s = 0.0625;
   r.stages.registrations = 42;
   r.stages.backtracks = 1;
+  for (double t : {0.0625, 0.1875, 0.0625, 0.1875}) r.stages.registration.add(t);  // 125 +- 62.5 ms
+  for (double t : {0.125, 0.125}) r.stages.refinement.add(t);
   r.total_s = 2.0;
   r.decode_s = 0.75;
   r.peak_rss_mb = 123.5;
@@ -108,7 +131,7 @@ RunRecord known_record() {
   return r;
 }
 
-const char* const kRunFiles[] = {"trajectory.tum", "keyframes.txt", "frames.csv",
+const char* const kRunFiles[] = {"trajectory.tum", "keyframes.txt", "frames.csv", "frames.tum",
                                  "windows.csv",    "matrix.csv",    "run.json"};
 
 TEST(RunRecordIo, WritesTheFilesByteForByte) {
@@ -126,10 +149,17 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
             "4 0.125000 0 30 0.012500 ransac 0 0.0250 0\n"
             "10 0.375000 1 0 0.000000 start - - 0\n");
   EXPECT_EQ(slurp(dir / "frames.csv"),
-            "index,timestamp,inliers,valid,selected,sharpness,features,segment\n"
-            "0,0.000000,-1,0,1,101.250,500,0\n"
-            "1,0.031250,50,1,0,99.000,420,-1\n"
-            "2,0.062500,40,1,0,12.500,300,0\n");
+            "index,timestamp,inliers,valid,selected,sharpness,features,segment,pose\n"
+            "0,0.000000,-1,0,1,101.250,500,0,keyframe\n"
+            "1,0.031250,50,1,0,99.000,420,-1,none\n"
+            "2,0.062500,40,1,0,12.500,300,0,registered\n");
+  const std::string frames_tum = slurp(dir / "frames.tum");
+  EXPECT_EQ(frames_tum.substr(0, 60), "# ifs run: a pose T_world_camera for every frame placed; fra");
+  EXPECT_NE(frames_tum.find("# timestamp tx ty tz qx qy qz qw\n"
+                            "0.000000 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 0.000000000 1.000000000\n"
+                            "0.062500 0.250000000 0.000000000 0.500000000 0.000000000 0.000000000 0.000000000 1.000000000\n"),
+            std::string::npos)
+      << frames_tum;
   EXPECT_EQ(slurp(dir / "windows.csv"),
             "origin,threshold,chosen,rule,local_maxima,histogram,checks,backtrack\n"
             "0,32.500,4,furthest-maximum,1;4,1:50;2:40;3:-1;4:30,4@2:0.250:1.50:rejected;3:unregistered,0\n"
@@ -164,6 +194,7 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
     "trajectory.tum",
     "keyframes.txt",
     "frames.csv",
+    "frames.tum",
     "windows.csv",
     "matrix.csv",
     "run.json"
@@ -179,7 +210,7 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
     "selector": "ifs",
     "window": 30
   },
-  "schema_version": 2,
+  "schema_version": 3,
   "segments": [
     {
       "first_frame": 0,
@@ -203,6 +234,20 @@ TEST(RunRecordIo, WritesTheFilesByteForByte) {
     "matching_s": 0.25,
     "peak_rss_mb": 123.5,
     "ransac_s": 0.125,
+    "refinement": {
+      "count": 2,
+      "mean_ms": 125.0,
+      "stddev_ms": 0.0,
+      "sum_s": 0.25,
+      "sum_sq_s2": 0.03125
+    },
+    "registration": {
+      "count": 4,
+      "mean_ms": 125.0,
+      "stddev_ms": 62.5,
+      "sum_s": 0.5,
+      "sum_sq_s2": 0.078125
+    },
     "selection_s": 0.0625,
     "total_s": 2.0
   }
@@ -237,6 +282,10 @@ TEST(RunRecordIo, WriteReadWriteIsByteIdentical) {
   EXPECT_EQ(back.frames[1].segment, -1);
   EXPECT_TRUE(back.frames[0].selected);
   EXPECT_DOUBLE_EQ(back.frames[0].sharpness, 101.25);
+  EXPECT_EQ(back.frames[0].placement, FramePlacement::kKeyframe);
+  EXPECT_EQ(back.frames[2].placement, FramePlacement::kRegistered);
+  ASSERT_TRUE(back.frame_trajectory);
+  EXPECT_EQ(back.frame_trajectory->size(), 2u);
   ASSERT_EQ(back.windows.size(), 2u);
   const WindowRecord& w = back.windows[0];
   EXPECT_EQ(w.frame_indices, (std::vector<std::size_t>{1, 2, 3, 4}));
@@ -269,6 +318,11 @@ TEST(RunRecordIo, WriteReadWriteIsByteIdentical) {
   EXPECT_DOUBLE_EQ(back.ate->median_m, 0.0095);
   EXPECT_EQ(back.ground_truth_path_m, std::optional<double>(7.42));
   EXPECT_DOUBLE_EQ(back.stages.selection_s, 0.0625);
+  // The per-registration times come back as the sums they are kept as.
+  EXPECT_EQ(back.stages.registration.count, 4u);
+  EXPECT_DOUBLE_EQ(back.stages.registration.mean_s(), 0.125);
+  EXPECT_DOUBLE_EQ(back.stages.registration.stddev_s(), 0.0625);
+  EXPECT_EQ(back.stages.refinement.count, 2u);
 }
 
 TEST(RunRecordIo, OptionalPartsStayAbsent) {
@@ -362,7 +416,7 @@ TEST(RunRecordIo, KeyframesOfSchemaOneWithoutThePieceColumnStillRead) {
 
 TEST(RunRecordIo, SummaryDerivesSegmentsCountsAndFractions) {
   RunRecord r;
-  for (std::size_t f = 0; f <= 12; ++f) r.frames.push_back({f, f / 30.0, 10, true, false, 1.0, 100, 0});
+  for (std::size_t f = 0; f <= 12; ++f) r.frames.push_back(frame_record(f, f / 30.0, 10, true, false, 1.0, 100, 0));
   r.keyframes = {{0, 0.0, 0, 0, 0, "start", {}, {}, {}},
                  {4, 0.1, 0, 20, 0, "ransac", 0, {}, {}},
                  {10, 0.3, 1, 0, 0, "start", {}, {}, {}},
@@ -456,22 +510,49 @@ TEST(RunRecordIo, GroundTruthGivesTheAteAndThePath) {
 TEST(RunRecordIo, RunJsonWithoutSchemaVersionReadsAsZero) {
   const fs::path dir = test::scratch("run_record_v0");
   write_run_record(dir.string(), known_record());
-  edit(dir / "run.json", "  \"schema_version\": 2,\n", "");
+  edit(dir / "run.json", "  \"schema_version\": 3,\n", "");
   const RunRecord back = read_run_record(dir.string());
   EXPECT_EQ(back.schema_version, 0);
   EXPECT_EQ(back.summary.counts.keyframes, 3u);
 }
 
-TEST(RunRecordIo, ANewerSchemaVersionIsRefused) {
-  const fs::path dir = test::scratch("run_record_v3");
+TEST(RunRecordIo, AFolderOfSchemaTwoReadsWithoutFramesTum) {
+  const fs::path dir = test::scratch("run_record_v2");
   write_run_record(dir.string(), known_record());
-  edit(dir / "run.json", "\"schema_version\": 2", "\"schema_version\": 3");
+  edit(dir / "run.json", "\"schema_version\": 3", "\"schema_version\": 2");
+  std::string csv = slurp(dir / "frames.csv");
+  for (const char* p : {",pose\n", ",keyframe\n", ",none\n", ",registered\n"}) csv = std::regex_replace(csv, std::regex(p), "\n");
+  { std::ofstream(dir / "frames.csv") << csv; }
+  fs::remove(dir / "frames.tum");
+  const RunRecord back = read_run_record(dir.string());
+  EXPECT_EQ(back.schema_version, 2);
+  ASSERT_EQ(back.frames.size(), 3u);
+  EXPECT_EQ(back.frames[0].placement, FramePlacement::kNone);
+  EXPECT_FALSE(back.frame_trajectory);
+  // A pose column of another name is named.
+  edit(dir / "frames.csv", "2,0.062500,40,1,0,12.500,300,0\n", "2,0.062500,40,1,0,12.500,300,0,guessed\n");
+  edit(dir / "frames.csv", "segment\n", "segment,pose\n");
+  edit(dir / "frames.csv", "101.250,500,0\n", "101.250,500,0,keyframe\n");
+  edit(dir / "frames.csv", "420,-1\n", "420,-1,none\n");
+  try {
+    read_run_record(dir.string());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4u);
+    EXPECT_NE(e.message().find("column 'pose'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunRecordIo, ANewerSchemaVersionIsRefused) {
+  const fs::path dir = test::scratch("run_record_v4");
+  write_run_record(dir.string(), known_record());
+  edit(dir / "run.json", "\"schema_version\": 3", "\"schema_version\": 4");
   try {
     read_run_record(dir.string());
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), (dir / "run.json").string());
-    EXPECT_NE(e.message().find("schema_version 3"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("schema_version 4"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("newer"), std::string::npos) << e.what();
   }
 }

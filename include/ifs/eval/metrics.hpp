@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // Trajectory metrics as the field computes them: absolute pose error (APE / ATE), relative pose
-// error (RPE) and waypoint error, with TUM-style or evo-style timestamp association and
+// error (RPE) (waypoint error: eval/waypoints.hpp), with TUM-style or evo-style timestamp association and
 // SE(3) / Sim(3) / first-pose / no alignment. Builds on alignment.hpp (associate_tum, umeyama,
 // error_stats). Header-only, Eigen and std only.
 //
@@ -302,50 +302,6 @@ inline RpeResult relative_pose_error(const Trajectory& gt, const Trajectory& est
   }
   r.translation = error_stats(r.errors_m);
   r.rotation_deg = error_stats(r.errors_deg);
-  return r;
-}
-
-/// A known position at a frame (waypoint evaluation).
-struct Waypoint {
-  long frame_index = 0;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-};
-
-struct WaypointResult {
-  ErrorStats translation;  ///< [m]
-  Similarity alignment;
-  std::vector<std::size_t> matched;  ///< waypoint indices with an estimated pose
-  std::vector<Eigen::Vector3d> waypoint_m, estimate_aligned_m;
-  std::vector<double> errors_m;
-  std::size_t unmatched = 0;
-};
-
-/// Waypoint error: the estimate's pose nearest to frame_index / fps (within half a frame) for
-/// each waypoint, aligned onto the waypoints (mode as for APE; kOrigin = translation of the first
-/// pair only, positions carry no orientation). Throws InputError naming est_name when no
-/// waypoint matches or the alignment lacks pairs; InvalidArgument for fps <= 0.
-inline WaypointResult waypoint_error(const std::vector<Waypoint>& waypoints, const Trajectory& est, double fps,
-                                     AlignMode mode = AlignMode::kSE3, const std::string& est_name = "estimate") {
-  if (!(fps > 0.0) || !std::isfinite(fps)) throw InvalidArgument("fps must be > 0");
-  WaypointResult r;
-  std::vector<Eigen::Vector3d> e;
-  for (std::size_t k = 0; k < waypoints.size(); ++k) {
-    const auto idx = est.nearest(double(waypoints[k].frame_index) / fps, 0.5 / fps);
-    if (idx < 0) {
-      ++r.unmatched;
-      continue;
-    }
-    r.matched.push_back(k);
-    r.waypoint_m.push_back(waypoints[k].position);
-    e.push_back(est[std::size_t(idx)].T_world_camera.translation());
-  }
-  if (r.matched.empty()) throw InputError(est_name, "no estimated pose at any waypoint frame (fps " + std::to_string(fps) + ")");
-  r.alignment = detail::align_points(e, r.waypoint_m, mode, est_name);
-  for (std::size_t k = 0; k < e.size(); ++k) {
-    r.estimate_aligned_m.push_back(r.alignment.apply(e[k]));
-    r.errors_m.push_back((r.estimate_aligned_m.back() - r.waypoint_m[k]).norm());
-  }
-  r.translation = error_stats(r.errors_m);
   return r;
 }
 

@@ -19,7 +19,7 @@ namespace ifs {
 
 /// The run.json "schema_version" this library writes and the newest it reads. A run.json
 /// without the key (written before the schema) reads as version 0: the same files.
-inline constexpr int kRunSchemaVersion = 2;  // 2: the back-end's files, keyframes.txt's piece
+inline constexpr int kRunSchemaVersion = 3;  // 2: the back-end's files, keyframes.txt's piece; 3: frames.tum, frames.csv's pose
 
 /// One line of keyframes.txt.
 struct KeyframeRow {
@@ -151,7 +151,7 @@ struct ModelSummary {
 };
 
 /// Everything one `ifs run` writes into its output folder but map.ply: trajectory.tum,
-/// keyframes.txt, frames.csv, windows.csv, matrix.csv (with --full-matrix) and run.json.
+/// keyframes.txt, frames.csv, frames.tum, windows.csv, matrix.csv (with --full-matrix) and run.json.
 /// A run fills the raw fields; write_run_record derives the rest (summarize_run).
 struct RunRecord {
   // ---- raw: what the run fills in
@@ -161,7 +161,10 @@ struct RunRecord {
   std::string parameters_json = "{}";  ///< a JSON object: run.json's "parameters" (re-indented there)
   Trajectory trajectory;               ///< keyframe poses T_world_camera
   std::vector<KeyframeRow> keyframes;  ///< in keyframe order (keyframe_row of each event)
-  std::vector<FrameRecord> frames;     ///< any order: frames.csv is sorted by frame index
+  std::vector<FrameRecord> frames;     ///< any order: frames.csv is sorted by frame index (read back without the references)
+  /// frames.tum: a pose for every frame placed (place_frames; nullopt: no frames.tum, as in a
+  /// folder of schema 2 or before).
+  std::optional<Trajectory> frame_trajectory;
   std::vector<WindowRecord> windows;   ///< read back with `valid` empty and Check::tries 0 (not in the file)
   std::vector<TrackingBreak> breaks;
   std::optional<std::vector<MatrixRow>> matrix;  ///< --full-matrix (nullopt: no matrix.csv)

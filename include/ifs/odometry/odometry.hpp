@@ -18,6 +18,7 @@
 #include <ifs/mapping/tsdf.hpp>
 #include <ifs/pipeline/any.hpp>
 #include <ifs/pipeline/config.hpp>
+#include <ifs/pipeline/frame_poses.hpp>
 #include <ifs/pipeline/frame_source.hpp>
 #include <ifs/pipeline/point_map.hpp>
 #include <ifs/pipeline/records.hpp>
@@ -82,7 +83,9 @@ struct BackendRun {
 struct OdometryRun {
   Trajectory trajectory;                   ///< keyframe poses T_world_camera (after the back-end, when it ran)
   std::vector<KeyframeEvent> keyframes;    ///< without pixels
-  std::vector<FrameRecord> frames;         ///< in the order they left the pipeline
+  std::vector<FrameRecord> frames;         ///< in the order they left the pipeline (placement set)
+  /// A pose for every frame place_frames could place (frames.tum), at the keyframes' final poses.
+  Trajectory frame_trajectory;
   std::vector<WindowRecord> windows;
   std::vector<TrackingBreak> breaks;
   std::vector<std::array<int, 3>> matrix;  ///< config.full_matrix: from, to, inliers

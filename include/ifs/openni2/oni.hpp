@@ -78,11 +78,15 @@ std::size_t write_oni(FrameSource& source, const std::string& path, const OniWri
 
 /// Records `frame_count` depth frames (0: until `stop` returns true; `stop` is also asked after
 /// each frame when frame_count > 0) from the first live OpenNI2 device to an .oni file with
-/// openni::Recorder (depth 16zT, color JPEG). Returns the number of depth frames recorded.
+/// openni::Recorder (depth 16zT, color JPEG). `on_frame(index, timestamp_s)`, when set, is
+/// called after each depth frame read: its index counting from 0 (as playback's Frame::index)
+/// and the device's timestamp in seconds (as playback gives it back). Returns the number of
+/// depth frames recorded.
 /// Throws std::runtime_error with a clear message when no device is present ("no OpenNI2
 /// device found: ...") or it stops delivering frames. Runs on ifs's OpenNI2 thread (where
 /// `stop` is called too); .oni playback in other threads waits meanwhile.
 std::size_t record_oni(const std::string& path, std::size_t frame_count,
-                       const std::function<bool()>& stop = {});
+                       const std::function<bool()>& stop = {},
+                       const std::function<void(std::size_t, double)>& on_frame = {});
 
 }  // namespace ifs

@@ -157,6 +157,7 @@ class Pipeline {
     Frame frame;
     std::shared_ptr<const Features> features;
     std::optional<Evaluation> last_eval;  ///< registration to the current origin
+    std::size_t last_reference = 0;       ///< the frame index that registration was made to
     RigidResult last_result;              ///< of that registration (for the chosen one: its edge)
     Pose pose = Pose::Identity();         ///< T_world_camera, once it is a keyframe
     bool selected = false;
@@ -215,6 +216,7 @@ class Pipeline {
     const Pose predicted = predict(ref.frame_index, cand.frame.index);
     cand.last_result = register_timed(ref, *cand.features, &times_, &predicted);
     cand.last_eval = Evaluation{cand.last_result.valid, cand.last_result.inliers, cand.last_result.T_origin_candidate};
+    cand.last_reference = ref.frame_index;
     if (cand.last_result.valid) anchors_.emplace_back(cand.frame.index, cand.last_result.T_origin_candidate);
     return *cand.last_eval;
   }
@@ -257,7 +259,7 @@ class Pipeline {
       // Timed now (summed over the threads), so that the selector's own time stays its own.
       times_.matching_s += done[i].matching_s;
       times_.ransac_s += done[i].estimation_s;
-      prefetched_.emplace(std::make_pair(ref.frame_index, buffer_[i].frame.index), std::move(done[i].r));
+      prefetched_.emplace(std::make_pair(ref.frame_index, buffer_[i].frame.index), std::move(done[i]));
     }
   }
 
@@ -289,11 +291,11 @@ class Pipeline {
   // nor changes the pipeline's state.
   RigidResult register_timed(const Features& origin, const Features& candidate, StageTimes* times,
                              const Pose* prediction) {
-    Prefetched p;  // a prefetched result's times are zero here: counted when it was made
+    Prefetched p;  // a prefetched result's stage times were counted when it was made
     bool found = false;
     if (times) {
       if (auto it = prefetched_.find({origin.frame_index, candidate.frame_index}); it != prefetched_.end()) {
-        p.r = std::move(it->second);
+        p = std::move(it->second);
         prefetched_.erase(it);
         found = true;
       }
@@ -313,9 +315,11 @@ class Pipeline {
     }
     check_rotation_rate(r, origin, candidate);
     if (times) {
-      times->matching_s += p.matching_s;
-      times->ransac_s += p.estimation_s + seconds_since(t1);
+      const double retry_s = seconds_since(t1);
+      if (!found) times->matching_s += p.matching_s, times->ransac_s += p.estimation_s;
+      times->ransac_s += retry_s;
       ++times->registrations;
+      times->registration.add(p.matching_s + p.estimation_s + retry_s);
     }
     return r;
   }
@@ -372,7 +376,10 @@ class Pipeline {
       chosen.last_result = completed(std::move(chosen.last_result), *ref.features, *chosen.features);
       if constexpr (traits::has_refine_v<Estimator, Features>)
         chosen.last_result = estimator.refine(chosen.last_result, *ref.features, *chosen.features);
-      times_.ransac_s += seconds_since(t0);
+      const double refine_s = seconds_since(t0);
+      times_.ransac_s += refine_s;
+      if constexpr (traits::has_complete_v<Estimator, Features> || traits::has_refine_v<Estimator, Features>)
+        times_.refinement.add(refine_s);
     }
     chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
     if (chosen.frame.index > ref.frame_index)
@@ -476,9 +483,11 @@ class Pipeline {
     for (std::size_t i = 0; i < n; ++i) {
       Entry& cand = buffer_[i];
       const Pose predicted = predict(ref.frame_index, cand.frame.index);
+      const auto t_reg = Clock::now();
       RigidResult r = estimator.estimate_dense(*ref.features, *cand.features, predicted);
       check_rotation_rate(r, *ref.features, *cand.features);
       ++times_.registrations;
+      times_.registration.add(seconds_since(t_reg));
       if (r.valid && r.degenerate_dof > 0 && !velocity_) {
         // The unobserved directions would keep a prediction that knows no motion (a segment's
         // start): zero motion along a corridor's axis is a guess, not a registration.
@@ -496,6 +505,7 @@ class Pipeline {
       cand.last_result = std::move(r);
       cand.last_result.inliers = 0;  // feature inliers: none (the histogram's count)
       cand.last_eval = Evaluation{cand.last_result.valid, 0, cand.last_result.T_origin_candidate};
+      cand.last_reference = ref.frame_index;
     }
     times_.ransac_s += seconds_since(t0);
     std::optional<std::size_t> chosen;
@@ -555,6 +565,10 @@ class Pipeline {
     if (as_origin && e.selected && e.last_result.correspondences > 0)
       r.inliers = e.last_result.inliers, r.valid = e.last_result.valid;
     r.selected = selected && e.selected;
+    if (!as_origin && !r.selected && e.last_eval && e.last_eval->valid) {
+      r.reference_frame_index = e.last_reference;
+      r.T_reference_frame = e.last_eval->T_origin_candidate;
+    }
     r.sharpness = e.features ? e.features->sharpness : 0.0;
     r.features = e.features ? e.features->size() : 0;
     r.segment = e.selected ? e.segment : (origin_ ? segment_ : -1);
@@ -571,7 +585,7 @@ class Pipeline {
   std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
   std::optional<Pose> velocity_;  ///< motion per frame of the last keyframe step
-  std::map<std::pair<std::size_t, std::size_t>, RigidResult> prefetched_;  ///< (reference, frame) -> its registration
+  std::map<std::pair<std::size_t, std::size_t>, Prefetched> prefetched_;  ///< (reference, frame) -> its registration
   std::vector<std::pair<std::size_t, Pose>> anchors_;  ///< the current window's registered frames: index, T_ref_frame
   int segment_ = 0;
   bool pending_start_ = false;

@@ -3,6 +3,7 @@
 // What the pipeline produces as frames stream: keyframes, frame and window records, breaks, stage times.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <utility>
@@ -64,6 +65,25 @@ struct KeyframeEvent {
   std::optional<std::size_t> reference_frame_index;
 };
 
+/// How a frame's pose in frames.tum was found (frames.csv's pose column).
+enum class FramePlacement {
+  kNone,          ///< no pose: in no segment, or past the last placed frame of its segment
+  kKeyframe,      ///< a keyframe: its final pose (trajectory.tum's)
+  kRegistered,    ///< its own registration to its reference keyframe, composed with that keyframe's final pose
+  kInterpolated,  ///< no valid registration: SE(3)-interpolated between the nearest placed frames of its segment
+};
+
+/// The name frames.csv writes: keyframe | registered | interpolated | none.
+inline const char* placement_name(FramePlacement p) {
+  switch (p) {
+    case FramePlacement::kKeyframe: return "keyframe";
+    case FramePlacement::kRegistered: return "registered";
+    case FramePlacement::kInterpolated: return "interpolated";
+    case FramePlacement::kNone: break;
+  }
+  return "none";
+}
+
 /// One frame as it left the buffer.
 struct FrameRecord {
   std::size_t frame_index = 0;
@@ -74,6 +94,14 @@ struct FrameRecord {
   double sharpness = 0.0;
   std::size_t features = 0;
   int segment = -1;       ///< -1 when the frame belongs to no segment
+  /// Unless it became a keyframe: the keyframe its last valid registration was made to (the
+  /// origin of its window, or the keyframe before it after a backtrack), and that
+  /// registration's pose T_reference_frame; unset when its last registration was invalid or
+  /// none was made. What frames.tum places the frame by (pipeline/frame_poses.hpp).
+  std::optional<std::size_t> reference_frame_index;
+  Pose T_reference_frame = Pose::Identity();
+  /// How frames.tum placed it (place_frames, after the run; frames.csv's pose column).
+  FramePlacement placement = FramePlacement::kNone;
 };
 
 /// One origin's window and the decision taken on it.
@@ -107,6 +135,21 @@ struct StepOutput {
   }
 };
 
+/// Count, mean and standard deviation of a series of durations [s], in constant memory.
+struct DurationStats {
+  std::size_t count = 0;
+  double sum_s = 0.0;
+  double sum_sq_s2 = 0.0;
+  void add(double s) noexcept { ++count, sum_s += s, sum_sq_s2 += s * s; }
+  double mean_s() const noexcept { return count ? sum_s / double(count) : 0.0; }
+  /// The population standard deviation (0 for fewer than two samples).
+  double stddev_s() const noexcept {
+    if (count < 2) return 0.0;
+    const double m = mean_s(), v = sum_sq_s2 / double(count) - m * m;
+    return v > 0.0 ? std::sqrt(v) : 0.0;
+  }
+};
+
 /// Accumulated time per stage [s].
 struct StageTimes {
   double features_s = 0.0;
@@ -115,6 +158,12 @@ struct StageTimes {
   double selection_s = 0.0;  ///< selector logic, excluding the registrations it asked for
   std::size_t registrations = 0;
   std::size_t backtracks = 0;  ///< dead ends bridged from the keyframe before them
+  /// Each registration the selector asked for (matching, the estimator, a guided retry; a
+  /// dense one from the prediction), timed on its own: the papers' time per registration.
+  DurationStats registration;
+  /// Each refinement of a kept step (RigidEstimator complete() and refine(): the hybrid's
+  /// dense alignment, auto's point-to-plane), timed on its own.
+  DurationStats refinement;
 };
 
 }  // namespace ifs

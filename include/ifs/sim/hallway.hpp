@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <ifs/core/error.hpp>
 #include <ifs/sim/gait_model.hpp>
@@ -90,6 +91,20 @@ struct HallwayTrial {
     return std::size_t(std::max(1L, std::lround(hall.length_m / gait.speed_mps * sensor.fps)));
   }
   double frame_time(std::size_t i) const { return double(i) / sensor.fps; }
+  /// Tape marks on the floor every `spacing_m` along the walk, at x = 0, spacing, 2 spacing, ...
+  /// (the first at the start): for each, the first frame at which the camera is at or past it
+  /// (the camera's x is speed * t: the mount adds no offset along the hallway). Marks the walk
+  /// passes after its last frame are left out. Throws InvalidArgument for spacing <= 0.
+  std::vector<std::size_t> mark_frames(double spacing_m) const {
+    if (!(spacing_m > 0.0) || !std::isfinite(spacing_m)) throw InvalidArgument("hallway: mark spacing must be > 0");
+    std::vector<std::size_t> frames;
+    for (std::size_t k = 0;; ++k) {
+      const double t = double(k) * spacing_m / gait.speed_mps;  // when the camera reaches the mark
+      const double i = std::ceil(t * sensor.fps - 1e-9);
+      if (i >= double(frame_count())) return frames;
+      frames.push_back(std::size_t(i));
+    }
+  }
 };
 
 /// The trial of Table 1 by name (slow1 ... fast2, cart), or a custom speed when `speed` is set.
