@@ -2,7 +2,7 @@
 # Examples: each is a single file that shows one way to use ifs.
 #   oni_odometry     the pipeline with explicit policy types over an .oni file (needs ifs::openni2)
 #   custom_selector  a user's own selector, estimator, matcher and feature store over a folder
-#   table1_pipelines every configuration of plans/table1.json as a typed Pipeline<...>, checked
+#   table1_pipelines every configuration of plans/table1-orb.json as a typed Pipeline<...>, checked
 #                    against make_pipeline of the same PipelineConfig
 function(ifs_add_example name)
   add_executable(ifs_example_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)

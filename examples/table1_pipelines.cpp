@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
-// Every `ifs run` configuration of examples/plans/table1.json as a statically typed Pipeline<...>,
+// Every `ifs run` configuration of examples/plans/table1-orb.json as a statically typed Pipeline<...>,
 // from the library's public headers alone; each is run on the same frames as make_pipeline of the
 // equivalent PipelineConfig, and the two trajectories must be identical.
 //

@@ -15,6 +15,7 @@
 #include <functional>
 #include <iomanip>
 #include <map>
+#include <numeric>
 #include <memory>
 #include <optional>
 #include <set>
@@ -28,12 +29,15 @@
 #include <ifs/core/error.hpp>
 #include <ifs/eval/coverage.hpp>
 #include <ifs/eval/metrics.hpp>
+#include <ifs/eval/waypoints.hpp>
+#include <ifs/io/marks.hpp>
 #include <ifs/io/run_record.hpp>
 
 #include "checks.hpp"
 #include "commands.hpp"
 #include "compare_plan.hpp"
 #include "model_report.hpp"
+#include "paper_table.hpp"
 #include "source_options.hpp"
 #include "subprocess.hpp"
 #include "svg_plot.hpp"
@@ -56,6 +60,7 @@ struct CompareArgs {
   std::vector<std::string> run_options;  ///< passed to every `ifs run`
   std::string models = "ifs";  ///< which runs fuse their model: ifs | all | none
   unsigned jobs = 1;           ///< `ifs run` processes at once
+  std::string sweep;           ///< OPTION=FROM:TO:STEP ("" none)
 };
 
 /// A run's numbers the tables print; NaN ("-") where the run failed or has no ATE.
@@ -87,8 +92,82 @@ struct RunRow {
   std::optional<double> rpe_m_per_s, rpe_deg_per_s;
   std::optional<double> coverage;  ///< ground-truth path of the longest segment / of the whole run
   std::optional<double> consistent;  ///< the same for the longest consistent stretch (kConsistentStep*)
+  std::string base_method, sweep_value;  ///< a swept method's (Method::base, Method::sweep_value)
+  std::optional<std::vector<double>> mark_deviation_m;  ///< per mark, when every mark found a pose
+  std::string marks_source;
   fs::path dir;
 };
+
+TableRun table_run(const RunRow& r) {
+  TableRun t;
+  t.input_name = r.input_name, t.method = r.method, t.ok = r.ok;
+  if (r.ok) {
+    if (!std::isnan(r.fig.ate_rmse_m)) t.ate_rmse_m = r.fig.ate_rmse_m;
+    t.mark_deviation_m = r.mark_deviation_m;
+    t.marks_source = r.marks_source;
+    t.consistent = r.consistent;
+    t.pieces = r.rec->backend ? r.rec->backend->pieces : r.rec->summary.counts.segments;
+    t.registration = r.rec->stages.registration, t.refinement = r.rec->stages.refinement;
+    t.frames = r.fig.frames, t.total_s = r.fig.total_s;
+  }
+  return t;
+}
+
+// The sweep's plots: per input, ATE (and the cumulated deviation where there are marks) and
+// the time per registration against the swept value, a line per base method.
+std::string sweep_section(const Sweep& sweep, const std::vector<RunRow>& rows, const std::vector<std::string>& inputs) {
+  std::ostringstream h;
+  h << "<h2>Sweep of " << html_escape(sweep.option) << "</h2>\n<p>" << sweep.values.size() << " values from "
+    << sweep.values.front() << " to " << sweep.values.back() << "; every other option as the method sets it.</p>\n";
+  const auto value_of = [&](const RunRow& r) { return std::stod(r.sweep_value); };
+  for (const std::string& in : inputs) {
+    std::vector<std::string> bases;
+    for (const RunRow& r : rows)
+      if (r.input == in && std::find(bases.begin(), bases.end(), r.base_method) == bases.end()) bases.push_back(r.base_method);
+    struct Measure {
+      const char* title;
+      const char* unit;
+      std::function<std::optional<double>(const RunRow&)> get;
+    };
+    const std::vector<Measure> measures = {
+        {"ATE RMSE", "ATE RMSE [m]",
+         [](const RunRow& r) { return std::isnan(r.fig.ate_rmse_m) ? std::nullopt : std::optional<double>(r.fig.ate_rmse_m); }},
+        {"cumulated deviation at the marks", "cumulated deviation [m]",
+         [](const RunRow& r) -> std::optional<double> {
+           if (!r.mark_deviation_m) return std::nullopt;
+           return std::accumulate(r.mark_deviation_m->begin(), r.mark_deviation_m->end(), 0.0);
+         }},
+        {"time per registration", "registration [ms]", [](const RunRow& r) -> std::optional<double> {
+           if (!r.rec || r.rec->stages.registration.count == 0) return std::nullopt;
+           return 1e3 * r.rec->stages.registration.mean_s();
+         }}};
+    const std::string name = [&] {
+      for (const RunRow& r : rows)
+        if (r.input == in) return r.input_name;
+      return in;
+    }();
+    for (const Measure& m : measures) {
+      std::vector<std::vector<std::pair<double, double>>> lines(bases.size());
+      std::size_t points = 0;
+      for (const RunRow& r : rows) {
+        if (r.input != in || !r.ok) continue;
+        const auto v = m.get(r);
+        if (!v) continue;
+        const std::size_t b = std::size_t(std::find(bases.begin(), bases.end(), r.base_method) - bases.begin());
+        lines[b].emplace_back(value_of(r), *v), ++points;
+      }
+      if (points == 0) continue;
+      SvgPlot p(620, 300, name + ": " + m.title + " against " + sweep.option, sweep.option.substr(2), m.unit);
+      p.fit(lines);
+      for (std::size_t b = 0; b < bases.size(); ++b) {
+        p.line(lines[b], series_color(b), 1.5, bases[b]);
+        p.markers(lines[b], series_color(b), 3.0);
+      }
+      h << p.str();
+    }
+  }
+  return h.str();
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -141,7 +220,7 @@ std::vector<std::string> source_args(const SourceOptions& o) {
 }
 
 
-std::vector<Method> methods_of(const CompareArgs& a) {
+std::vector<Method> matrix_methods(const CompareArgs& a) {
   if (!a.plan.empty()) return read_plan(a.plan);
   std::vector<Method> m;
   for (const auto& s : a.selectors)
@@ -150,9 +229,16 @@ std::vector<Method> methods_of(const CompareArgs& a) {
         std::string name = s;
         if (a.features.size() > 1) name += "/" + f;
         if (a.matchers.size() > 1) name += "/" + x;
-        m.push_back({name, {"--selector", s, "--features", f, "--matcher", x}});
+        m.push_back({name, {"--selector", s, "--features", f, "--matcher", x}, "", ""});
       }
   return m;
+}
+
+// The plan's or the matrix's methods, each once per value of --sweep when it is given.
+std::vector<Method> methods_of(const CompareArgs& a) {
+  std::vector<Method> m = matrix_methods(a);
+  if (a.sweep.empty()) return m;
+  return apply_sweep(m, parse_sweep(a.sweep, run_option_type), a.run_options);
 }
 
 // Whether a run with these `ifs run` options fuses its model (--models): all, none, or the IFS
@@ -364,7 +450,8 @@ void model_sections(std::ostringstream& h, ModelReport& models, const std::vecto
 }
 
 void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
-                  const std::map<std::string, std::optional<Trajectory>>& gts, const fs::path& path) {
+                  const std::map<std::string, std::optional<Trajectory>>& gts, const std::string& paper_html,
+                  const fs::path& path) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ifs compare</title><style>"
        "body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse;margin:12px 0}"
@@ -382,7 +469,7 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
   if (a.jobs > 1)
     h << "<p>The runs ran " << a.jobs << " at a time (<code>-j " << a.jobs
       << "</code>), each in its own process: their wall times share the cores, so compare their CPU times.</p>\n";
-  h << "<h2>Results (Table I)</h2>\n<table id=\"results\"><tr><th>input</th><th>method</th><th>ATE RMSE [m]</th>"
+  h << "<h2>Results</h2>\n<table id=\"results\"><tr><th>input</th><th>method</th><th>ATE RMSE [m]</th>"
        "<th>RPE [m/s]</th><th>RPE [deg/s]</th><th>coverage</th><th>consistent</th><th>frames</th><th>keyframes</th><th>segments</th><th>longest segment</th>"
        "<th>wall [s]</th><th>CPU [s]</th><th>CPU load</th><th>peak RSS [MB]</th><th>status</th></tr>\n";
   for (const auto& r : rows) {
@@ -401,6 +488,7 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
        "of the longest stretch of keyframes whose every step agrees with the ground truth's within "
     << kConsistentStepM << " m and " << kConsistentStepDeg << " deg (a wrong registration inside a segment ends it "
        "as a break does).</p>\n";
+  h << paper_html;
   h << "<h2>Process times (Table 2)</h2>\n<table id=\"times\"><tr><th>input</th><th>method</th>"
        "<th>total [s]</th><th>decode</th><th>features</th><th>matching</th><th>RANSAC</th><th>selection</th><th>fps</th></tr>\n";
   for (const auto& r : rows) {
@@ -523,6 +611,59 @@ std::optional<double> consistent_coverage_of(const RunRecord& rec, const std::ma
   return consistent_coverage(gt, {t_of.begin()->second, t_of.rbegin()->second}, rec.trajectory, segment_of);
 }
 
+// Where an input's marks are when it has them: a folder's marks.txt (`ifs synth hallway` writes
+// one), a recording's FILE.marks.txt beside it (`ifs record --marks`, with positions surveyed).
+std::optional<fs::path> marks_file_of(const std::string& input) {
+  const fs::path in(input);
+  for (const fs::path& p : {in / "marks.txt", fs::path(input + ".marks.txt")})
+    if (fs::is_regular_file(p)) return p;
+  return std::nullopt;
+}
+
+// Inputs without marks but with ground truth are measured at the ground truth's position at
+// every kGroundTruthMarkEvery-th frame (by frame index) the run read.
+constexpr std::size_t kGroundTruthMarkEvery = 100;
+// The marks are aligned onto in SE(3): with fewer than this many the alignment would absorb
+// most of the deviation it is to measure (three marks fix six degrees of freedom from nine
+// coordinates), and the table has no figure.
+constexpr std::size_t kMinMarks = 5;
+
+// A run's deviation at each mark (frames.tum, or its keyframes where an older run has no
+// frames.tum; aligned onto the marks in SE(3)), when every mark found a pose; the row's
+// marks_source says where the marks came from, or why there is no figure.
+void measure_marks(RunRow& r, const std::optional<std::vector<Mark>>& file_marks, const Trajectory* gt) {
+  std::vector<Mark> marks;
+  const auto t_of = frame_times(*r.rec);
+  if (file_marks) {
+    marks = *file_marks;
+  } else if (gt) {
+    for (const auto& [index, t] : t_of) {
+      if (index % kGroundTruthMarkEvery != 0) continue;
+      const std::ptrdiff_t i = gt->nearest(t, 0.02);
+      if (i >= 0) marks.push_back({index, t, (*gt)[std::size_t(i)].T_world_camera.translation()});
+    }
+    r.marks_source = "ground truth at every " + std::to_string(kGroundTruthMarkEvery) + "th frame";
+  }
+  if (marks.size() < kMinMarks) {
+    if (!file_marks && gt) r.marks_source += ": fewer than " + std::to_string(kMinMarks) + " marks";
+    return;
+  }
+  WaypointOptions o;
+  o.est_name = (r.dir / "frames.tum").string();
+  try {
+    const WaypointDeviation d = waypoint_deviation(marks, r.rec->frame_trajectory ? *r.rec->frame_trajectory : r.rec->trajectory, t_of, o);
+    if (!d.unmatched.empty()) {
+      r.marks_source += ": " + std::to_string(d.unmatched.size()) + " of " + std::to_string(marks.size()) + " marks without a pose";
+      return;
+    }
+    std::vector<double> e;
+    for (const MarkDeviation& m : d.marks) e.push_back(m.error_m);
+    r.mark_deviation_m = std::move(e);
+  } catch (const std::exception& e) {
+    r.marks_source += std::string(": ") + e.what();
+  }
+}
+
 // A label per input, unique among them: the folder's name, with as many parent folders as it
 // takes to tell inputs of the same name apart (7-Scenes' chess/seq-01 and fire/seq-01), and
 // " (2)", " (3)" for an input given twice.
@@ -567,9 +708,10 @@ void run_compare(const CompareArgs& a) {
   const std::vector<Method> methods = methods_of(a);
   // `base` then the `ifs run` options of method `m`: the source's, --run-option's, its own.
   const std::vector<std::string> source = source_args(a.source);
-  auto with_options = [&](std::vector<std::string> base, const Method& m) {
+  // ({input_name} in them: that of the input they run on.)
+  auto with_options = [&](std::vector<std::string> base, const Method& m, const std::string& input) {
     for (const auto* list : {&source, &a.run_options, &m.args}) base.insert(base.end(), list->begin(), list->end());
-    return base;
+    return with_input_name(std::move(base), input);
   };
   // Every method's `ifs run` arguments checked before anything runs: a typo in --selectors,
   // --features, --run-option or the plan is a usage error, not a table of failed runs.
@@ -577,7 +719,7 @@ void run_compare(const CompareArgs& a) {
     std::set<std::string> names;
     for (const auto& m : methods) {
       if (!names.insert(m.name).second) throw InvalidArgument("method '" + m.name + "' is named twice");
-      const std::vector<std::string> args = with_options({a.inputs.front(), "--out", a.out_dir}, m);
+      const std::vector<std::string> args = with_options({a.inputs.front(), "--out", a.out_dir}, m, a.inputs.front());
       try {
         check_run_arguments(args);
       } catch (const InvalidArgument& e) {
@@ -591,9 +733,15 @@ void run_compare(const CompareArgs& a) {
   if (ec || !fs::is_directory(dir)) throw OutputError(a.out_dir, "cannot create output folder");
 
   std::map<std::string, std::optional<Trajectory>> gts;
+  std::map<std::string, std::optional<std::vector<Mark>>> marks;
+  std::map<std::string, std::string> marks_names;
   for (const auto& in : a.inputs) {
     const auto src = open_input(in, a.source);  // fails here, once, for an unreadable input
     gts[in] = src->ground_truth() ? std::optional<Trajectory>(*src->ground_truth()) : std::nullopt;
+    if (const auto file = marks_file_of(in)) {  // a bad marks file: an error here, before any run
+      marks[in] = read_marks(file->string());
+      marks_names[in] = file->string();
+    }
   }
 
   std::vector<RunRow> rows;
@@ -607,9 +755,10 @@ void run_compare(const CompareArgs& a) {
       r.input = in;
       r.input_name = in_name;
       r.method = m.name;
+      r.base_method = m.base, r.sweep_value = m.sweep_value;
       r.dir = dir / "runs" / safe_name(in_name) / safe_name(m.name);
       fs::create_directories(r.dir);
-      std::vector<std::string> args = with_options({"run", in, "--out", r.dir.string(), "--quiet"}, m);
+      std::vector<std::string> args = with_options({"run", in, "--out", r.dir.string(), "--quiet"}, m, in);
       if (!fuses_model(a.models, args)) args.push_back("--no-map");
       rows.push_back(std::move(r));
       child_args.push_back(std::move(args));
@@ -644,8 +793,20 @@ void run_compare(const CompareArgs& a) {
       }
       r.consistent = consistent_coverage_of(*r.rec, t_of, gt);
     }
+    if (r.ok) {
+      r.marks_source = marks_names.count(r.input) ? marks_names[r.input] : "";
+      measure_marks(r, marks[r.input], gts[r.input] ? &*gts[r.input] : nullptr);
+    }
   }
   progress.finish();
+
+  // Table I and Fig. 8 of the evaluation paper.
+  std::vector<TableRun> table_runs;
+  for (const RunRow& r : rows) table_runs.push_back(table_run(r));
+  const std::vector<TableRow> table_rows = table_one(table_runs);
+  const Figure8 fig8 = figure_eight(table_runs);
+  const std::optional<Sweep> sweep =
+      a.sweep.empty() ? std::nullopt : std::optional<Sweep>(parse_sweep(a.sweep, run_option_type));
 
   // Tables: CSV, JSON, Markdown.
   json all = json::array();
@@ -668,6 +829,19 @@ void run_compare(const CompareArgs& a) {
     j["rpe_deg_per_s"] = r.rpe_deg_per_s ? json(*r.rpe_deg_per_s) : json(nullptr);
     j["coverage"] = r.coverage ? json(*r.coverage) : json(nullptr);
     j["consistent_coverage"] = r.consistent ? json(*r.consistent) : json(nullptr);
+    if (!r.sweep_value.empty()) j["sweep"] = {{"option", sweep->option}, {"value", r.sweep_value}, {"base", r.base_method}};
+    j["robustness"] = [&] {
+      switch (hold_of(table_run(r))) {
+        case Hold::kHeld: return "held";
+        case Hold::kPartial: return "partial";
+        default: return "lost";
+      }
+    }();
+    if (r.mark_deviation_m) {
+      j["marks"] = {{"source", r.marks_source},
+                    {"deviation_m", *r.mark_deviation_m},
+                    {"cumulated_m", std::accumulate(r.mark_deviation_m->begin(), r.mark_deviation_m->end(), 0.0)}};
+    }
     if (r.ok) {  // as the run's run.json has them
       const json run = json::parse(run_json_text(*r.rec));
       for (const char* k : {"counts", "times", "longest_segment_fraction", "parameters"}) j[k] = run[k];
@@ -705,6 +879,7 @@ void run_compare(const CompareArgs& a) {
        << fmt(r.cpu_s, 2) << " | " << fmt(load, 0) << "% | " << fmt(r.peak_rss_mb, 0) << " | "
        << (r.ok ? std::string("ok") : "failed: " + r.error) << " |\n";
   }
+  md << "\n## Table I (the evaluation paper's columns)\n\n" << table_one_markdown(table_rows, fig8);
   if (a.jobs > 1)
     md << "\nThe runs ran " << a.jobs << " at a time (-j " << a.jobs
        << "), each in its own process: their wall times share the cores, so compare their CPU times.\n";
@@ -717,7 +892,9 @@ void run_compare(const CompareArgs& a) {
   for (auto* s : {&csv, &md}) s->flush();
   if (!csv) throw OutputError((dir / "results.csv").string(), "write failed");
   if (!md) throw OutputError((dir / "results.md").string(), "write failed");
-  write_report(a, rows, gts, dir / "report.html");
+  std::string paper_html = table_one_html(table_rows, fig8);
+  if (sweep) paper_html += sweep_section(*sweep, rows, a.inputs);
+  write_report(a, rows, gts, paper_html, dir / "report.html");
   std::size_t failed = 0;
   for (const auto& r : rows) failed += !r.ok;
   std::printf("%zu runs (%zu failed); wrote %s\n", rows.size(), failed, (dir / "report.html").string().c_str());
@@ -740,6 +917,10 @@ void add_compare_command(CLI::App& app) {
                   "Runs at once, each in its own process (wall times then share the cores: compare CPU times)")
       ->capture_default_str()
       ->check(whole(1, 64));
+  cmd->add_option("--sweep", a->sweep,
+                  "OPTION=FROM:TO:STEP: every method once per value of a numeric `ifs run` option (e.g. "
+                  "ransac-threshold=0.03:0.065:0.005, dense-points=1000:5000:1000, loop-every=20:40:20), with plots "
+                  "against the value in the report");
   cmd->add_option("--plan", a->plan, "JSON plan: {\"methods\": [{\"name\": ..., \"args\": [ifs run options]}]}");
   cmd->add_option("--selectors", a->selectors, "Selectors to run (without --plan)")->delimiter(',')->capture_default_str();
   cmd->add_option("--features", a->features, "Feature types to run (without --plan)")->delimiter(',')->capture_default_str();

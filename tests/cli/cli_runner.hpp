@@ -86,4 +86,33 @@ inline int wait_for_exit(pid_t pid, double timeout_s) {
 /// Single-quotes a path for the shell.
 inline std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
+/// Debian's Chromium (or another Chrome) for rendering reports headless; "" when none is installed.
+inline std::string chromium_path() {
+  for (const char* c : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"})
+    if (std::filesystem::exists(c)) return c;
+  return "";
+}
+
+/// `page` rendered by headless Chromium (scripts run): the DOM it ends with, or "" when the
+/// browser failed. A profile of its own in `scratch_dir`, no /dev/shm (small in containers).
+inline std::string rendered_dom(const std::filesystem::path& page, const std::filesystem::path& scratch_dir) {
+  const std::string browser = chromium_path();
+  if (browser.empty()) return "";
+  const auto dom = scratch_dir / "rendered-dom.html";
+  const std::string cmd = "timeout 120 " + browser +
+                          " --headless --no-sandbox --disable-gpu --disable-background-networking "
+                          "--disable-dev-shm-usage --user-data-dir=" + q(scratch_dir / "chromium-profile") +
+                          " --dump-dom " + q("file://" + std::filesystem::absolute(page).string()) + " > " + q(dom) +
+                          " 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) return "";
+  return slurp(dom);
+}
+
+/// How often `what` occurs in `text`.
+inline std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
 }  // namespace ifs::test

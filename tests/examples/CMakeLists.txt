@@ -65,7 +65,7 @@ if(TARGET ifs_example_custom_selector)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 endif()
 
-# (d) every configuration of plans/table1.json as a typed Pipeline, identical to make_pipeline's.
+# (d) every configuration of plans/table1-orb.json as a typed Pipeline, identical to make_pipeline's.
 if(TARGET ifs_example_table1_pipelines)
   add_test(NAME examples.table1_pipelines.7scenes60
            COMMAND $<TARGET_FILE:ifs_example_table1_pipelines> ${seq} --last 59)
