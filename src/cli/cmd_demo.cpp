@@ -7,12 +7,15 @@
 #include <stdexcept>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <ifs/core/error.hpp>
+#include <ifs/io/atomic_write.hpp>
 
 #include "checks.hpp"
 #include "commands.hpp"
@@ -30,7 +33,11 @@ struct DemoArgs {
   std::vector<std::string> trials = {"slow1", "medium1", "fast1"};
   double length_m = 20.0;
   std::vector<std::string> selectors = {"ifs", "consecutive", "sharpness"};
+  bool human_assisted = true;
 };
+
+// The human-assisted row's label: the list is made by a rule, not by a person (ifs pick).
+constexpr const char* kHumanAssisted = "human-assisted (imitated: sharpest frame per gait half-cycle)";
 
 // Runs this ifs with `args` (stdout and stderr go through); a failure stops the demo, and so
 // does SIGINT / SIGTERM, passed on to the step (a compare stops its runs in turn).
@@ -70,11 +77,35 @@ void run_demo(const DemoArgs& a) {
   }
   std::string sel;
   for (const auto& s : a.selectors) sel += (sel.empty() ? "" : ",") + s;
-  std::printf("running %s on %zu input(s)\n", sel.c_str(), inputs.size());
-  std::fflush(stdout);
   std::vector<std::string> args = {"compare"};
   for (const auto& i : inputs) args.push_back(i);
-  args.insert(args.end(), {"--selectors", sel, "--out", (dir / "report").string()});
+  // The first paper's human-assisted baseline, imitated: `ifs pick` on each input, and its list
+  // (the sharpest frame of each gait half-cycle) run by --selector manual. One plan serves every
+  // input: `ifs compare` puts each input's name for {input_name} in the methods' arguments.
+  std::set<std::string> names;
+  for (const auto& i : inputs) names.insert(input_name(i));
+  const bool human = a.human_assisted && names.size() == inputs.size();
+  if (a.human_assisted && !human)
+    std::fprintf(stderr, "ifs: note: two inputs share a folder name: no human-assisted row\n");
+  if (human) {
+    for (const auto& i : inputs) {
+      std::printf("picking keyframes on %s (ifs pick: the sharpest frame of each gait half-cycle)\n", i.c_str());
+      std::fflush(stdout);
+      run_step({"pick", i, "--out", (dir / "picks" / input_name(i)).string()});
+    }
+    nlohmann::json methods = nlohmann::json::array();
+    for (const auto& s : a.selectors) methods.push_back({{"name", s}, {"args", {"--selector", s}}});
+    const std::string list = (dir / "picks" / "{input_name}" / "picked.txt").string();
+    methods.push_back({{"name", kHumanAssisted}, {"args", {"--selector", "manual", "--keyframes", list}}});
+    write_file(dir / "plan.json", [&](std::ostream& o) { o << nlohmann::json{{"methods", methods}}.dump(2) << '\n'; });
+    args.insert(args.end(), {"--plan", (dir / "plan.json").string()});
+    sel += std::string(sel.empty() ? "" : ",") + kHumanAssisted;
+  } else {
+    args.insert(args.end(), {"--selectors", sel});
+  }
+  std::printf("running %s on %zu input(s)\n", sel.c_str(), inputs.size());
+  std::fflush(stdout);
+  args.insert(args.end(), {"--out", (dir / "report").string()});
   run_step(args);
   std::printf("report: %s\ntables: %s\n", fs::absolute(dir / "report" / "report.html").string().c_str(),
               fs::absolute(dir / "report" / "results.md").string().c_str());
@@ -104,6 +135,9 @@ void add_demo_command(CLI::App& app) {
       ->check(positive())
       ->capture_default_str();
   cmd->add_option("--selectors", a->selectors, "Selectors to compare")->delimiter(',')->capture_default_str();
+  cmd->add_flag("!--no-human-assisted", a->human_assisted,
+                "Leave out the human-assisted row (by default each input's `ifs pick` list, the imitated pick: "
+                "the sharpest frame of each gait half-cycle, run with --selector manual)");
   cmd->callback([a] { run_demo(*a); });
 }
 

@@ -29,6 +29,14 @@ class CommandFailed : public std::runtime_error {
 /// parser's checks, options that do not apply, the component names. Throws InvalidArgument.
 void check_run_arguments(const std::vector<std::string>& args);
 
+/// INPUT's name as `ifs compare` puts it for `{input_name}` in a method's arguments: its last
+/// path component ("out/demo/hallway/slow1-20m/" gives "slow1-20m").
+std::string input_name(const std::string& input);
+
+/// The value type `ifs run` gives option `name` ("--ransac-threshold"): FLOAT, INT, UINT,
+/// TEXT...; "" for a flag. Throws InvalidArgument for an option `ifs run` does not have.
+std::string run_option_type(const std::string& name);
+
 void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_record_command(CLI::App& app);
@@ -39,5 +47,6 @@ void add_demo_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_mesh_command(CLI::App& app);
 void add_depth_noise_command(CLI::App& app);
+void add_pick_command(CLI::App& app);
 
 }  // namespace ifs::cli

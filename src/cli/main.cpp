@@ -26,6 +26,7 @@ constexpr AddCommand kCommands[] = {
     ifs::cli::add_demo_command,
     ifs::cli::add_synth_command,
     ifs::cli::add_depth_noise_command,
+    ifs::cli::add_pick_command,
 };
 
 }  // namespace

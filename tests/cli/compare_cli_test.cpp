@@ -272,7 +272,11 @@ TEST(DemoCli, GeneratesAHallwayTrialRunsTheSelectorsAndWritesTheReport) {
   EXPECT_NE(report.find("class=\"ifs-model-view\""), std::string::npos);
   std::ifstream js(out / "report" / "results.json");
   const nlohmann::json j = nlohmann::json::parse(js);
-  ASSERT_EQ(j.size(), 2u);
+  ASSERT_EQ(j.size(), 3u);  // ifs, consecutive and the human-assisted row (ifs pick's imitated list)
+  EXPECT_EQ(j[2]["method"], "human-assisted (imitated: sharpest frame per gait half-cycle)");
+  EXPECT_TRUE(j[2]["ok"]) << j[2]["error"];
+  EXPECT_TRUE(std::filesystem::exists(out / "picks" / "medium1-3m" / "picked.txt"));
+  EXPECT_NE(slurp(out / "report" / "results.md").find("human-assisted (imitated: "), std::string::npos);
   EXPECT_TRUE(j[0]["ok"]) << j[0]["error"];
   EXPECT_TRUE(j[0]["coverage"].is_number());
   ASSERT_TRUE(j[0]["consistent_coverage"].is_number());
