@@ -25,7 +25,17 @@ set(IFS_SLOW_TESTS
     EveryEstimator/Honesty.*
     RunOdometry.TheDeferredHybridEqualsTheOneThatRefinesEveryRegistration
     Backend.ABreakForcedByBlankFramesIsRejoinedWithTheTrueRelativePose
-    KltCli.ModesAreSelectableAndABadOneIsRejected)
+    KltCli.ModesAreSelectableAndABadOneIsRejected
+    # whole synthetic hallways rendered and run (the shorter sweeps, the pick of 7-Scenes frames
+    # and frames.tum on real frames stay in the sanitizer job)
+    CompareTableOne.CumulatedDeviationAtTheHallwaysMarksIsTheWaypointFigure
+    CompareSweep.RansacInlierDistanceOverThePublishedRange
+    Waypoints.AnIfsRunOfAHallwayWithMarksMeetsEveryMark
+    PickCli.HallwayHalfCyclesMatchTheGaitModelAndTheListRunsUnderTheManualSelector
+    # the report rendered in Chromium: the browser's time, not ifs's (the compare runs behind
+    # them are in CompareCli.WritesTheTablesAndReportsTheFailingMethod)
+    CompareCli.ReportRendersInHeadlessChromium
+    CompareCli.ModelViewsRenderInHeadlessChromium)
 string(JOIN ":" IFS_SLOW_FILTER ${IFS_SLOW_TESTS})
 
 # Each folder is one test binary; its *.cpp files are globbed so components add their own.

@@ -23,11 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string chromium() {
-  for (const char* c : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"})
-    if (fs::exists(c)) return c;
-  return "";
-}
 
 class CompareCli : public ::testing::Test {
  protected:
@@ -79,7 +74,7 @@ TEST_F(CompareCli, WritesTheTablesAndReportsTheFailingMethod) {
 
 TEST_F(CompareCli, ReportRendersInHeadlessChromium) {
   ASSERT_EQ(result_->exit_code, 3) << result_->err;  // the "broken" method fails
-  const std::string browser = chromium();
+  const std::string browser = chromium_path();
   ASSERT_FALSE(browser.empty()) << "headless Chromium is needed (apt-get install chromium)";
   const fs::path report = *out_ / "out" / "report.html";
   ASSERT_TRUE(fs::exists(report));
@@ -182,7 +177,7 @@ TEST_F(CompareCli, ModelViewsRenderInHeadlessChromium) {
     cv::inRange(p, cv::Scalar(20, 20, 190), cv::Scalar(60, 60, 235), red);
     EXPECT_GT(cv::countNonZero(red), 30) << "no trajectory drawn";
   }
-  const std::string browser = chromium();
+  const std::string browser = chromium_path();
   ASSERT_FALSE(browser.empty()) << "headless Chromium is needed (apt-get install chromium)";
   const std::string dom = rendered_dom(browser, o / "report.html", *out_);
   // The browser decoded every picture, and the viewer (three.js, WebGL in SwiftShader) drew the

@@ -180,22 +180,10 @@ TEST(PickCli, SevenScenesWithGaitBlurPicksTheSharpPhasesAndTheSheetRendersInChro
   EXPECT_EQ(picks, 10u);  // 100 frames, a sharp point every 10
 
   // The sheet in headless Chromium: every thumbnail decoded, a box per frame, the pick ticked.
-  std::string browser;
-  for (const char* c : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"})
-    if (fs::exists(c)) browser = c;
-  ASSERT_FALSE(browser.empty()) << "headless Chromium is needed (apt-get install chromium)";
-  const fs::path dom = out / "dom.html";
-  const std::string cmd = "timeout 120 " + browser +
-                          " --headless --no-sandbox --disable-gpu --disable-background-networking "
-                          "--disable-dev-shm-usage --user-data-dir='" + (out / "chromium-profile").string() +
-                          "' --dump-dom 'file://" + fs::absolute(out / "index.html").string() + "' > '" +
-                          dom.string() + "' 2>/dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  const std::string html = slurp(dom);
+  const std::string html = rendered_dom(out / "index.html", out);
+  ASSERT_FALSE(html.empty()) << "headless Chromium is needed (apt-get install chromium)";
   EXPECT_NE(html.find("data-thumbs-loaded=\"100\""), std::string::npos) << "not every thumbnail loaded";
-  std::size_t boxes = 0;
-  for (std::size_t at = html.find("class=\"pick\""); at != std::string::npos; at = html.find("class=\"pick\"", at + 1))
-    ++boxes;
+  const std::size_t boxes = occurrences(html, "class=\"pick\"");
   EXPECT_EQ(boxes, 100u);
   EXPECT_NE(html.find(std::to_string(picks) + " frames ticked"), std::string::npos);
   EXPECT_NE(html.find("class=\"ifs-plot\""), std::string::npos);
