@@ -167,11 +167,11 @@ nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames, cons
                  {"min_depth_m", s.min_depth_m},
                  {"max_depth_m", s.max_depth_m},
                  {"depth_noise", s.depth_noise},
-                 {"depth_sigma", format_number(s.noise_a_m) + " + " + format_number(s.noise_b) + " (z - " +
-                                     format_number(s.noise_c_m) + ")^2 m"},
-                 {"depth_noise_a_m", s.noise_a_m},
-                 {"depth_noise_b", s.noise_b},
-                 {"depth_noise_c_m", s.noise_c_m},
+                 {"depth_sigma", format_number(s.noise.base_m) + " + " + format_number(s.noise.m_per_m2) + " (z - " +
+                                     format_number(s.noise.offset_m) + ")^2 m"},
+                 {"depth_noise_a_m", s.noise.base_m},
+                 {"depth_noise_b", s.noise.m_per_m2},
+                 {"depth_noise_c_m", s.noise.offset_m},
                  {"brightness", s.brightness},
                  {"vignetting", s.vignetting},
                  {"disparity_constant", s.disparity_constant},
@@ -239,8 +239,8 @@ void run_synth_hallway(const SynthHallwayArgs& a) {
     check_option(*a.depth_noise_scale >= 0.0 && std::isfinite(*a.depth_noise_scale), "--depth-noise-scale", ">= 0",
                  *a.depth_noise_scale);
     const hallway::KinectModel plain;  // the scale is on the default model's sigma, not the variant's
-    sensor.noise_a_m = plain.noise_a_m * *a.depth_noise_scale;
-    sensor.noise_b = plain.noise_b * *a.depth_noise_scale;
+    sensor.noise.base_m = plain.noise.base_m * *a.depth_noise_scale;
+    sensor.noise.m_per_m2 = plain.noise.m_per_m2 * *a.depth_noise_scale;
   }
   const hallway::HallwayTrial trial = hallway::make_trial(a.speed ? std::string() : a.trial, a.speed, hall, sensor, a.seed);
   const std::size_t n = trial.frame_count();

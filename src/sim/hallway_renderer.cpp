@@ -180,7 +180,7 @@ HallwayFrame HallwayRenderer::render(const GaitModel& gait, double t, std::uint6
 double HallwayRenderer::sensor_z(double z, std::uint64_t h) const {
   double zn = z;
   if (sensor_.depth_noise) {
-    zn += sensor_.noise_model().axial_sigma_m(z) * double(gauss_from_hash(mix64(h)));
+    zn += sensor_.noise.axial_sigma_m(z) * double(gauss_from_hash(mix64(h)));
     if (sensor_.disparity_constant > 0.0 && zn > 0.0) {
       const double c = sensor_.disparity_constant;
       zn = c / std::max(1.0, std::round(c / zn));

@@ -123,7 +123,7 @@ TEST(HallwayVariants, DimIsDarkerAndNoisyIsNoisier) {
   apply_variant("dim", hdim, dim);
   apply_variant("noisy", hnoisy, noisy);
   EXPECT_LT(mean_gray(render(hdim, dim, 3)), 0.7 * mean_gray(render(h, s, 3)));
-  EXPECT_GT(noisy.noise_a_m, s.noise_a_m);
+  EXPECT_GT(noisy.noise.base_m, s.noise.base_m);
   EXPECT_GT(noisy.color_noise, s.color_noise);
   // Depth noise: the spread of the reported depth at 3 m doubles with the sigma.
   const HallwayRenderer r0(h, s, 1), r1(hnoisy, noisy, 1);

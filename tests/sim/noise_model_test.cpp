@@ -33,7 +33,7 @@ double rendered_sigma(const KinectModel& sensor, double z) {
 
 TEST(OneDepthNoiseModel, EverySourceOfSigmaIsTheLibrarysModel) {
   const DepthNoiseModel model;
-  EXPECT_EQ(KinectModel{}.noise_model(), model);
+  EXPECT_EQ(KinectModel{}.noise, model);
   EXPECT_EQ(IcpSettings{}.depth_noise, model);
   EXPECT_EQ(RansacSettings{}.noise, model);
   EXPECT_EQ(TsdfSettings{}.noise, model);
@@ -45,10 +45,10 @@ TEST(OneDepthNoiseModel, TheHallwaySensorDrawsTheModelsSigma) {
   for (double z : {1.0, 2.0, 4.0})
     EXPECT_NEAR(rendered_sigma(sensor, z), DepthNoiseModel{}.axial_sigma_m(z), 0.03 * DepthNoiseModel{}.axial_sigma_m(z)) << z;
   // A sensor with other coefficients (the `noisy` variant doubles them) draws its own model's.
-  sensor.noise_a_m *= 2.0;
-  sensor.noise_b *= 3.0;
-  sensor.noise_c_m = 0.6;
-  const DepthNoiseModel m = sensor.noise_model();
+  sensor.noise.base_m *= 2.0;
+  sensor.noise.m_per_m2 *= 3.0;
+  sensor.noise.offset_m = 0.6;
+  const DepthNoiseModel m = sensor.noise;
   EXPECT_EQ(m.m_per_m2, 3.0 * DepthNoiseModel{}.m_per_m2);
   for (double z : {1.0, 3.0}) EXPECT_NEAR(rendered_sigma(sensor, z), m.axial_sigma_m(z), 0.03 * m.axial_sigma_m(z)) << z;
 }

@@ -59,11 +59,11 @@
 #include <Eigen/Core>
 
 #include <ifs/core/camera.hpp>
+#include <ifs/core/depth_noise_model.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/core/frame.hpp>
 #include <ifs/core/pose.hpp>
 #include <ifs/core/threads.hpp>
-#include <ifs/registration/uncertainty.hpp>
 
 namespace ifs {
 

@@ -69,8 +69,8 @@ inline void apply_variant(const std::string& name, HallwaySpec& hall, KinectMode
     hall.door_spacing_m = 15.0;
     hall.scuff_density = 0.06;
   } else if (name == "noisy") {
-    sensor.noise_a_m *= 2.0;
-    sensor.noise_b *= 2.0;
+    sensor.noise.base_m *= 2.0;
+    sensor.noise.m_per_m2 *= 2.0;
     sensor.color_noise = 4.0;
   } else {
     throw InvalidArgument("hallway: unknown variant '" + name + "' (" + variant_names() + ")");

@@ -88,14 +88,12 @@ struct KinectModel {
   double fps = 30.0;
   double min_depth_m = 0.5;  ///< no depth closer than this
   double max_depth_m = 4.5;  ///< nor further
-  /// Axial depth noise sigma(z) = a + b (z - c)^2, then disparity quantisation: the
-  /// library's DepthNoiseModel (noise_model()), whose defaults these are, so that the frames
-  /// are as noisy as the registration and the depth-noise study assume. (Three fields rather
-  /// than a DepthNoiseModel member because `ifs synth` writes and scales them by these names.)
+  /// Axial depth noise sigma(z) = base + m_per_m2 (z - offset)^2, then disparity quantisation:
+  /// the library's DepthNoiseModel at its defaults, so that the frames are as noisy as the
+  /// registration and the depth-noise study assume (its lateral term is not drawn: the
+  /// keypoints' own localisation error is the lateral noise).
   bool depth_noise = true;
-  double noise_a_m = DepthNoiseModel{}.base_m;
-  double noise_b = DepthNoiseModel{}.m_per_m2;
-  double noise_c_m = DepthNoiseModel{}.offset_m;
+  DepthNoiseModel noise;
   /// Disparity-like quantisation: z is rounded to c / round(c / z), steps z^2 / c (1/8 px
   /// disparity, f 580 px, baseline 7.5 cm: c = 348 -> 2.9 mm at 1 m, 5.8 cm at 4.5 m). 0: off.
   double disparity_constant = 348.0;
@@ -112,15 +110,6 @@ struct KinectModel {
 
   PinholeIntrinsics intrinsics() const {
     return PinholeIntrinsics::from_fov(width, height, deg2rad(hfov_deg), deg2rad(vfov_deg));
-  }
-  /// The depth noise as the library's model (its lateral term the model's default: the
-  /// renderer adds none, the keypoints' own localisation error is the lateral noise).
-  DepthNoiseModel noise_model() const {
-    DepthNoiseModel m;
-    m.base_m = noise_a_m;
-    m.m_per_m2 = noise_b;
-    m.offset_m = noise_c_m;
-    return m;
   }
 };
 
@@ -145,8 +134,8 @@ inline void validate(const HallwaySpec& h, const KinectModel& s) {
   if (!(s.brightness > 0.0) || !std::isfinite(s.brightness)) bad("brightness", "> 0", s.brightness);
   unit("vignetting", s.vignetting);
   nonneg("color_noise", s.color_noise);
-  nonneg("noise_a_m", s.noise_a_m);
-  nonneg("noise_b", s.noise_b);
+  nonneg("noise.base_m", s.noise.base_m);
+  nonneg("noise.m_per_m2", s.noise.m_per_m2);
 }
 
 }  // namespace ifs::hallway
