@@ -34,6 +34,12 @@ std::string time_cell(const DurationStats& d) {
   return num(1e3 * d.mean_s(), 1) + " ± " + num(1e3 * d.stddev_s(), 1);
 }
 
+// The mean cumulated deviation and over how many of the method's inputs: "2.850 (3 of 4)".
+std::string deviation_cell(const TableRow& r) {
+  if (!r.deviation_m) return "- (0 of " + std::to_string(r.inputs) + ")";
+  return num(r.deviation_m, 3) + " (" + std::to_string(r.deviation_inputs) + " of " + std::to_string(r.inputs) + ")";
+}
+
 }  // namespace
 
 Hold hold_of(const TableRun& r) {
@@ -117,7 +123,7 @@ namespace {
 const char* kTableNote =
     "Cumulated deviation: the sum over an input's marks of the distance between the estimated and the true "
     "position at the mark's frame (frames.tum aligned onto the marks in SE(3); the marks: the input's marks.txt, "
-    "else the ground truth at every 100th frame; at least 5 marks), averaged over the inputs whose marks all found a pose. Registration: one registration the selector asked "
+    "else the ground truth at every 100th frame; at least 5 marks), averaged over the inputs whose marks all found a pose (in brackets: how many of the method's inputs that is; compare rows over the same inputs, or Fig. 8). Registration: one registration the selector asked "
     "for (matching and estimation), mean ± standard deviation over all of them; refinement: the dense alignment "
     "of a kept step (the hybrids), the same. Per frame: the run's whole time over the frames it read. "
     "Robustness: ++ every input's run kept a consistent stretch over at least 90% of the path (one piece where "
@@ -130,7 +136,7 @@ std::string table_one_markdown(const std::vector<TableRow>& rows, const Figure8&
   md << "| method | cumulated deviation [m] | ATE RMSE [m] | registration [ms] | refinement [ms] | per frame [ms] | "
         "robustness | inputs (failed) |\n|---|---|---|---|---|---|---|---|\n";
   for (const TableRow& r : rows)
-    md << "| " << r.method << " | " << num(r.deviation_m, 3) << " | " << num(r.ate_rmse_m, 4) << " | "
+    md << "| " << r.method << " | " << deviation_cell(r) << " | " << num(r.ate_rmse_m, 4) << " | "
        << time_cell(r.registration) << " | " << time_cell(r.refinement) << " | " << num(r.ms_per_frame, 1) << " | "
        << r.robustness << " | " << r.inputs << " (" << r.failed << ") |\n";
   md << "\n" << kTableNote << "\n\nFig. 8, average deviation per mark [m] over "
@@ -156,7 +162,7 @@ std::string table_one_html(const std::vector<TableRow>& rows, const Figure8& fig
        "<th>ATE RMSE [m]</th><th>registration [ms]</th><th>refinement [ms]</th><th>per frame [ms]</th>"
        "<th>robustness</th><th>inputs (failed)</th></tr>\n";
   for (const TableRow& r : rows)
-    h << "<tr><td class=\"l\">" << html_escape(r.method) << "</td><td>" << num(r.deviation_m, 3) << "</td><td>"
+    h << "<tr><td class=\"l\">" << html_escape(r.method) << "</td><td>" << deviation_cell(r) << "</td><td>"
       << num(r.ate_rmse_m, 4) << "</td><td>" << time_cell(r.registration) << "</td><td>" << time_cell(r.refinement)
       << "</td><td>" << num(r.ms_per_frame, 1) << "</td><td>" << r.robustness << "</td><td>" << r.inputs << " ("
       << r.failed << ")</td></tr>\n";

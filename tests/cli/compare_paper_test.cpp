@@ -94,7 +94,7 @@ TEST(CompareTableOne, CumulatedDeviationAtTheHallwaysMarksIsTheWaypointFigure) {
   const std::string md = slurp(dir / "out" / "results.md");
   EXPECT_NE(md.find("## Table I"), std::string::npos) << md;
   char cell[64];
-  std::snprintf(cell, sizeof cell, "| consecutive | %.3f |", 6 * mean_per_mark);
+  std::snprintf(cell, sizeof cell, "| consecutive | %.3f (1 of 1) |", 6 * mean_per_mark);
   EXPECT_NE(md.find(cell), std::string::npos) << cell << "\n" << md;
   EXPECT_NE(md.find("Fig. 8, average deviation per mark [m] over medium1-12m:"), std::string::npos) << md;
   std::snprintf(cell, sizeof cell, "| consecutive | %.3f |", mean_per_mark);
