@@ -19,9 +19,14 @@ std::string num(double v) {
   return b;
 }
 
+// A tick's value with as many decimals as the step needs to be written exactly (0.25: two;
+// one would print 0.75 as "0.8").
 std::string tick_label(double v, double step) {
   char b[32];
-  const int digits = step >= 1 ? 0 : std::min(4, int(std::ceil(-std::log10(step))));
+  int digits = 0;
+  for (double scaled = step; digits < 6 && std::abs(scaled - std::round(scaled)) > 1e-6 * std::max(1.0, scaled);
+       scaled *= 10)
+    ++digits;
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
 }
