@@ -35,7 +35,14 @@ set(IFS_SLOW_TESTS
     # the report rendered in Chromium: the browser's time, not ifs's (the compare runs behind
     # them are in CompareCli.WritesTheTablesAndReportsTheFailingMethod)
     CompareCli.ReportRendersInHeadlessChromium
-    CompareCli.ModelViewsRenderInHeadlessChromium)
+    CompareCli.ModelViewsRenderInHeadlessChromium
+    # 300-1000 real frames each, 13-19 s under the sanitizers; their shorter kin stay there
+    # (InfoCli.RangeOfASevenScenesFolder, the conformance suites' typed pipelines, compare's
+    # own tests, RunCli's outputs)
+    InfoCli.SevenScenesFolder
+    RunOdometry.DefaultsEqualTheTypedPipelineOnRealFrames
+    CompareJobs.RunsAtOnceGiveTheSameRowsAndTheTablesSaySo
+    RunContext.TheGroundTruthPathIsThatOfTheFramesUsedAndAMissingAteIsSaid)
 string(JOIN ":" IFS_SLOW_FILTER ${IFS_SLOW_TESTS})
 
 # Each folder is one test binary; its *.cpp files are globbed so components add their own.
