@@ -234,11 +234,11 @@ std::vector<Method> matrix_methods(const CompareArgs& a) {
   return m;
 }
 
-// The plan's or the matrix's methods, each once per value of --sweep when it is given.
-std::vector<Method> methods_of(const CompareArgs& a) {
+// The plan's or the matrix's methods, each once per value of the sweep when there is one.
+std::vector<Method> methods_of(const CompareArgs& a, const std::optional<Sweep>& sweep) {
   std::vector<Method> m = matrix_methods(a);
-  if (a.sweep.empty()) return m;
-  return apply_sweep(m, parse_sweep(a.sweep, run_option_type), a.run_options);
+  if (!sweep) return m;
+  return apply_sweep(m, *sweep, a.run_options);
 }
 
 // Whether a run with these `ifs run` options fuses its model (--models): all, none, or the IFS
@@ -631,9 +631,9 @@ constexpr std::size_t kMinMarks = 5;
 // A run's deviation at each mark (frames.tum, or its keyframes where an older run has no
 // frames.tum; aligned onto the marks in SE(3)), when every mark found a pose; the row's
 // marks_source says where the marks came from, or why there is no figure.
-void measure_marks(RunRow& r, const std::optional<std::vector<Mark>>& file_marks, const Trajectory* gt) {
+void measure_marks(RunRow& r, const std::map<std::size_t, double>& t_of,
+                   const std::optional<std::vector<Mark>>& file_marks, const Trajectory* gt) {
   std::vector<Mark> marks;
-  const auto t_of = frame_times(*r.rec);
   if (file_marks) {
     marks = *file_marks;
   } else if (gt) {
@@ -705,7 +705,9 @@ std::vector<std::string> input_labels(const std::vector<std::string>& inputs) {
 
 void run_compare(const CompareArgs& a) {
   if (a.inputs.empty()) throw InvalidArgument("ifs compare needs at least one INPUT");
-  const std::vector<Method> methods = methods_of(a);
+  const std::optional<Sweep> sweep =
+      a.sweep.empty() ? std::nullopt : std::optional<Sweep>(parse_sweep(a.sweep, run_option_type));
+  const std::vector<Method> methods = methods_of(a, sweep);
   // `base` then the `ifs run` options of method `m`: the source's, --run-option's, its own.
   const std::vector<std::string> source = source_args(a.source);
   // ({input_name} in them: that of the input they run on.)
@@ -777,9 +779,10 @@ void run_compare(const CompareArgs& a) {
         r.error = e.what();
       }
     }
-    if (r.ok && gts[r.input]) {
+    if (!r.ok) continue;
+    const auto t_of = frame_times(*r.rec);
+    if (gts[r.input]) {
       const Trajectory& gt = *gts[r.input];
-      const auto t_of = frame_times(*r.rec);
       r.coverage = coverage_of(*r.rec, t_of, gt);
       try {
         RpeOptions o;
@@ -793,10 +796,8 @@ void run_compare(const CompareArgs& a) {
       }
       r.consistent = consistent_coverage_of(*r.rec, t_of, gt);
     }
-    if (r.ok) {
-      r.marks_source = marks_names.count(r.input) ? marks_names[r.input] : "";
-      measure_marks(r, marks[r.input], gts[r.input] ? &*gts[r.input] : nullptr);
-    }
+    r.marks_source = marks_names.count(r.input) ? marks_names[r.input] : "";
+    measure_marks(r, t_of, marks[r.input], gts[r.input] ? &*gts[r.input] : nullptr);
   }
   progress.finish();
 
@@ -805,8 +806,6 @@ void run_compare(const CompareArgs& a) {
   for (const RunRow& r : rows) table_runs.push_back(table_run(r));
   const std::vector<TableRow> table_rows = table_one(table_runs);
   const Figure8 fig8 = figure_eight(table_runs);
-  const std::optional<Sweep> sweep =
-      a.sweep.empty() ? std::nullopt : std::optional<Sweep>(parse_sweep(a.sweep, run_option_type));
 
   // Tables: CSV, JSON, Markdown.
   json all = json::array();
@@ -819,7 +818,8 @@ void run_compare(const CompareArgs& a) {
         "segments | pieces | loops kept / candidates | joins | longest segment | wall [s] | CPU [s] | CPU load | "
         "peak RSS [MB] | status |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& r : rows) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RunRow& r = rows[i];
     const double load = r.wall_s > 0 ? 100 * r.cpu_s / r.wall_s : NAN;
     json j = {{"input", r.input},   {"input_name", r.input_name},   {"method", r.method},           {"ok", r.ok},
               {"error", r.error},   {"wall_s", r.wall_s},           {"cpu_s", r.cpu_s},
@@ -831,7 +831,7 @@ void run_compare(const CompareArgs& a) {
     j["consistent_coverage"] = r.consistent ? json(*r.consistent) : json(nullptr);
     if (!r.sweep_value.empty()) j["sweep"] = {{"option", sweep->option}, {"value", r.sweep_value}, {"base", r.base_method}};
     j["robustness"] = [&] {
-      switch (hold_of(table_run(r))) {
+      switch (hold_of(table_runs[i])) {
         case Hold::kHeld: return "held";
         case Hold::kPartial: return "partial";
         default: return "lost";
