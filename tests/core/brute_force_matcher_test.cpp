@@ -260,6 +260,50 @@ TEST(BruteForceMatcher, MatchesNaiveReferenceOnRandomDescriptors) {
   }
 }
 
+TEST(BruteForceMatcher, EveryBinaryKernelGivesTheScalarScanExactly) {
+  // The portable, POPCNT and AVX-512 scans (those this CPU runs) on ORB-width rows: candidate
+  // counts around the AVX-512 kernel's blocks of 8, and rows of 8 set bits out of 256, so that
+  // equal distances (ties) are everywhere; each kernel's nearest, second-nearest and column
+  // minima must equal the portable scan's.
+  using detail::BinaryKernel;
+  std::mt19937 rng(11);
+  auto make = [&](int rows) {
+    Descriptors d;
+    d.rows = rows;
+    d.cols = 32;
+    d.bytes.assign(std::size_t(rows) * 32u, 0);
+    for (int i = 0; i < rows; ++i)
+      for (int k = 0; k < 8; ++k) {
+        const unsigned bit = unsigned(rng()) % 256u;
+        d.bytes[std::size_t(i) * 32u + bit / 8] |= std::uint8_t(1u << (bit % 8));
+      }
+    return d;
+  };
+  int compared = 0;
+  for (int nb : {1, 7, 8, 9, 16, 61}) {
+    const Descriptors a = make(37), b = make(nb);
+    for (bool cols : {false, true}) {
+      detail::Scan ref;
+      ref.resize(a.rows, b.rows);
+      detail::scan_binary(a, b, cols, ref, BinaryKernel::kGeneric);
+      for (BinaryKernel k : {BinaryKernel::kPopcnt, BinaryKernel::kAvx512, BinaryKernel::kAuto}) {
+        if (!detail::binary_kernel_available(k)) continue;
+        SCOPED_TRACE(::testing::Message() << "candidates " << nb << " cols " << cols << " kernel " << int(k));
+        detail::Scan got;
+        got.resize(a.rows, b.rows);
+        detail::scan_binary(a, b, cols, got, k);
+        EXPECT_EQ(got.best, ref.best);
+        EXPECT_EQ(got.second, ref.second);
+        EXPECT_EQ(got.best_index, ref.best_index);
+        EXPECT_EQ(got.col_bits, ref.col_bits);
+        EXPECT_EQ(got.col_best_index, ref.col_best_index);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 0);
+}
+
 TEST(BruteForceMatcher, FloatMatchesNaiveReferenceOnRandomDescriptors) {
   // SIFT-sized random descriptors (half of the candidates near copies of origin rows) against a
   // naive double-precision search; this exercises the vectorized (AVX2 where present) path.

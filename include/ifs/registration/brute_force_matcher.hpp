@@ -13,6 +13,10 @@
 #include <string>
 #include <vector>
 
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include <ifs/core/error.hpp>
 #include <ifs/core/features.hpp>
 
@@ -210,10 +214,163 @@ inline bool cpu_has_popcnt() noexcept {
 }
 #endif
 
-inline void scan_binary(const Descriptors& a, const Descriptors& b, bool cols, Scan& s) {
-  const PackedBits pa = pack_bits(a), pb = pack_bits(b);
+// 256-bit descriptors (ORB, the default) with AVX-512's VPOPCNTQ where the CPU has it: eight
+// candidate rows at once. The distances are the same integers, and each origin row takes the
+// candidates in increasing index (and each candidate the origin rows), so the result is the
+// scalar scan's, bit for bit.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define IFS_DETAIL_AVX512_DISPATCH 1
+inline bool cpu_has_avx512_popcnt() noexcept {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512vpopcntdq") != 0;
+  }();
+  return has;
+}
+
+/// Candidate rows of 4 words in blocks of 8, word-major within a block (block q, word k,
+/// lane l at (q * 4 + k) * 8 + l); the lanes past the last row are zero.
+struct PackedBlocks4 {
+  std::vector<std::uint64_t> data;
+  int rows = 0, blocks = 0;
+};
+
+inline PackedBlocks4 pack_blocks4(const PackedBits& b) {
+  PackedBlocks4 p;
+  p.rows = b.rows;
+  p.blocks = (b.rows + 7) / 8;
+  p.data.assign(std::size_t(p.blocks) * 32, 0);
+  for (int j = 0; j < b.rows; ++j)
+    for (int k = 0; k < 4; ++k) p.data[(std::size_t(j / 8) * 4 + std::size_t(k)) * 8 + std::size_t(j % 8)] = b.row(j)[k];
+  return p;
+}
+
+/// Origin rows i0 .. i0+R-1 against every candidate block: each block's words are loaded once
+/// for the R rows.
+template <int R>
+__attribute__((target("avx512f,avx512vpopcntdq"))) IFS_DETAIL_ALWAYS_INLINE void scan_rows_avx512_w4(
+    const PackedBits& a, const PackedBlocks4& blk, int i0, __mmask8 tail, long long* col_bits, long long* col_index,
+    Scan& s) {
+  constexpr int kMax = std::numeric_limits<int>::max();
+  const int nb = blk.blocks;
+  __m512i x[R][4], second[R], row[R];
+  int b1[R], b2[R], bi[R];
+  for (int r = 0; r < R; ++r) {
+    const std::uint64_t* w = a.row(i0 + r);
+    for (int k = 0; k < 4; ++k) x[r][k] = _mm512_set1_epi64((long long)w[k]);
+    second[r] = _mm512_set1_epi64(kMax);
+    row[r] = _mm512_set1_epi64(i0 + r);
+    b1[r] = b2[r] = kMax;
+    bi[r] = -1;
+  }
+  alignas(64) long long dist[8];
+  for (int q = 0; q < nb; ++q) {
+    const std::uint64_t* y = blk.data.data() + std::size_t(q) * 32;
+    const __m512i y0 = _mm512_loadu_si512(y), y1 = _mm512_loadu_si512(y + 8);
+    const __m512i y2 = _mm512_loadu_si512(y + 16), y3 = _mm512_loadu_si512(y + 24);
+    const __mmask8 valid = q + 1 == nb ? tail : __mmask8(0xFF);
+    for (int r = 0; r < R; ++r) {  // increasing origin row: ties in the column minima keep the lower one
+      __m512i d = _mm512_popcnt_epi64(_mm512_xor_si512(x[r][0], y0));
+      d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(x[r][1], y1)));
+      d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(x[r][2], y2)));
+      d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(x[r][3], y3)));
+      __mmask8 m = _mm512_mask_cmplt_epi64_mask(valid, d, second[r]);
+      if (m) {
+        _mm512_store_si512(dist, d);
+        for (; m; m = __mmask8(m & (m - 1))) {  // in increasing candidate index
+          const int l = __builtin_ctz(unsigned(m));
+          const int dl = int(dist[l]);
+          if (dl < b2[r]) {
+            if (dl < b1[r]) {
+              b2[r] = b1[r];
+              b1[r] = dl;
+              bi[r] = q * 8 + l;
+            } else {
+              b2[r] = dl;
+            }
+          }
+        }
+        second[r] = _mm512_set1_epi64(b2[r]);
+      }
+      if (col_bits) {
+        long long* cb = col_bits + std::size_t(q) * 8;
+        const __mmask8 mc = _mm512_mask_cmplt_epi64_mask(valid, d, _mm512_loadu_si512(cb));
+        _mm512_mask_storeu_epi64(cb, mc, d);
+        _mm512_mask_storeu_epi64(col_index + std::size_t(q) * 8, mc, row[r]);
+      }
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    const std::size_t i = std::size_t(i0 + r);
+    s.best_index[i] = bi[r];
+    if (bi[r] >= 0) s.best[i] = float(b1[r]);
+    if (b2[r] != kMax) s.second[i] = float(b2[r]);
+  }
+}
+
+__attribute__((target("avx512f,avx512vpopcntdq"))) inline void scan_binary_avx512_w4(const PackedBits& a,
+                                                                                      const PackedBits& b, bool cols,
+                                                                                      Scan& s) {
+  const PackedBlocks4 blk = pack_blocks4(b);
+  constexpr int kMax = std::numeric_limits<int>::max();
+  const __mmask8 tail = __mmask8(b.rows % 8 == 0 ? 0xFF : (1u << (b.rows % 8)) - 1u);
+  std::vector<long long> col_bits, col_index;
+  if (cols) {
+    col_bits.assign(std::size_t(blk.blocks) * 8, kMax);
+    col_index.assign(std::size_t(blk.blocks) * 8, -1);
+  }
+  long long* cb = cols ? col_bits.data() : nullptr;
+  long long* ci = cols ? col_index.data() : nullptr;
+  int i = 0;
+  for (; i + 2 <= a.rows; i += 2) scan_rows_avx512_w4<2>(a, blk, i, tail, cb, ci, s);
+  for (; i < a.rows; ++i) scan_rows_avx512_w4<1>(a, blk, i, tail, cb, ci, s);
+  if (cols)
+    for (int j = 0; j < b.rows; ++j) {
+      s.col_bits[std::size_t(j)] = int(col_bits[std::size_t(j)]);
+      s.col_best_index[std::size_t(j)] = int(col_index[std::size_t(j)]);
+    }
+}
+#endif
+
+/// Which binary scan runs: the AVX-512 one for 4-word rows where the CPU has it, the POPCNT
+/// one where it has that, else the portable one. kAuto picks the first available.
+enum class BinaryKernel { kAuto, kGeneric, kPopcnt, kAvx512 };
+
+/// Whether this CPU (and build) can run `k`.
+inline bool binary_kernel_available(BinaryKernel k) noexcept {
+  switch (k) {
+    case BinaryKernel::kAuto:
+    case BinaryKernel::kGeneric:
+      return true;
+    case BinaryKernel::kPopcnt:
 #ifdef IFS_DETAIL_POPCNT_DISPATCH
-  if (cpu_has_popcnt()) return scan_binary_popcnt(pa, pb, cols, s);
+      return cpu_has_popcnt();
+#elif defined(__POPCNT__)
+      return true;
+#else
+      return false;
+#endif
+    case BinaryKernel::kAvx512:
+#ifdef IFS_DETAIL_AVX512_DISPATCH
+      return cpu_has_avx512_popcnt();
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+/// The scan with a chosen kernel (tests compare them); `k` must be available, and kAvx512
+/// applies to 4-word rows only (other widths take the next kernel down).
+inline void scan_binary(const Descriptors& a, const Descriptors& b, bool cols, Scan& s,
+                        BinaryKernel k = BinaryKernel::kAuto) {
+  const PackedBits pa = pack_bits(a), pb = pack_bits(b);
+#ifdef IFS_DETAIL_AVX512_DISPATCH
+  if ((k == BinaryKernel::kAuto || k == BinaryKernel::kAvx512) && pa.words == 4 && cpu_has_avx512_popcnt())
+    return scan_binary_avx512_w4(pa, pb, cols, s);
+#endif
+#ifdef IFS_DETAIL_POPCNT_DISPATCH
+  if (k != BinaryKernel::kGeneric && cpu_has_popcnt()) return scan_binary_popcnt(pa, pb, cols, s);
 #endif
   scan_binary_generic(pa, pb, cols, s);
 }
@@ -358,3 +515,4 @@ class BruteForceMatcher {
 #undef IFS_DETAIL_ALWAYS_INLINE
 #undef IFS_DETAIL_POPCNT_DISPATCH
 #undef IFS_DETAIL_AVX2_DISPATCH
+#undef IFS_DETAIL_AVX512_DISPATCH
