@@ -73,6 +73,76 @@ TEST(FitRigid, CollinearOrTooFewIsNoAnswer) {
   EXPECT_FALSE(fit_rigid(two));
 }
 
+TEST(FitRigid, TheQuaternionFitFindsTheSvdFitsOptimum) {
+  // RANSAC's hypotheses use fit_rigid_quaternion: on 4-point samples (noisy and exact, any
+  // rotation up to a half turn, wrong matches, a mirrored set) it must give fit_rigid's pose.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(0.0, 3.14159265358979323846), u(-1.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Pose T = make_pose({u(rng), u(rng), u(rng)}, Eigen::Quaterniond(Eigen::AngleAxisd(angle(rng), axis)));
+    const Correspondences c = synthetic(T, 4 + trial % 3, trial % 4 == 0 ? 0.5 : 0.0, trial % 2 ? 0.01 : 0.0,
+                                        std::uint64_t(trial));
+    std::vector<int> all(c.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+    const auto svd = fit_rigid(c, &all);
+    const auto quat = fit_rigid_quaternion(c, all);
+    ASSERT_EQ(bool(svd), bool(quat)) << trial;
+    if (!svd) continue;
+    EXPECT_LT((svd->matrix() - quat->matrix()).cwiseAbs().maxCoeff(), 1e-9) << trial;
+    EXPECT_NEAR(quat->linear().determinant(), 1.0, 1e-12) << trial;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 2000);
+  // A mirrored set: the best proper rotation, as fit_rigid gives it.
+  Correspondences m;
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
+                                  Eigen::Vector3d(1, 1, 1)}) {
+    m.candidate.push_back(p);
+    m.origin.push_back(Eigen::Vector3d(-p.x(), p.y(), p.z()));
+  }
+  const std::vector<int> four{0, 1, 2, 3};
+  ASSERT_TRUE(fit_rigid_quaternion(m, four));
+  EXPECT_LT((fit_rigid(m, &four)->matrix() - fit_rigid_quaternion(m, four)->matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  // Collinear: no answer from either.
+  Correspondences line;
+  for (int i = 0; i < 4; ++i) {
+    line.candidate.push_back(Eigen::Vector3d(i, 2 * i, 1));
+    line.origin.push_back(Eigen::Vector3d(i, 2 * i, 1));
+  }
+  EXPECT_FALSE(fit_rigid_quaternion(line, four));
+}
+
+TEST(Ransac, TheDegenerateSampleTestAgreesWithTheEigenvalues) {
+  // RANSAC calls a sample degenerate when the middle eigenvalue of its covariance is below
+  // (1 cm)^2; the sign test must agree with the eigenvalues on random 4-point covariances of
+  // every shape (spread, planar, nearly collinear, coincident), away from exact ties.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double m = 1e-4;
+  int below = 0, above = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double sx = std::pow(10.0, -3.0 + 3.0 * double(trial % 7) / 6.0), sy = sx * double(trial % 5) / 4.0;
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d p[4], mean = Eigen::Vector3d::Zero();
+    for (auto& q : p) {
+      q = Eigen::Vector3d(sx * g(rng), sy * g(rng), 0.02 * sy * g(rng));
+      mean += q / 4.0;
+    }
+    for (const auto& q : p) C += (q - mean) * (q - mean).transpose() / 4.0;
+    const Eigen::Matrix3d R = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+    C = (R * C * R.transpose()).eval();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+    const double mid = es.eigenvalues()(1);
+    if (std::abs(mid - m) < 1e-9) continue;
+    EXPECT_EQ(detail::middle_eigenvalue_below(C, m), mid < m) << trial << " middle eigenvalue " << mid;
+    (mid < m ? below : above)++;
+  }
+  EXPECT_GT(below, 2000);
+  EXPECT_GT(above, 2000);
+}
+
 TEST(Ransac, RecoversKnownTransformWithHalfOutliersAndNoise) {
   const Pose T = known_transform();
   const Correspondences c = synthetic(T, 400, 0.5, 0.005, 7);

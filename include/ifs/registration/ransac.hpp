@@ -59,6 +59,23 @@ struct RansacSettings {
   bool prerejection = false;
 };
 
+namespace detail {
+
+// Whether the middle eigenvalue of the symmetric C is below m, i.e. C - m I has two or more
+// negative eigenvalues: the sign changes of its leading principal minors (Jacobi's rule), no
+// trigonometry; where a minor is zero, the closed-form eigenvalues decide.
+inline bool middle_eigenvalue_below(const Eigen::Matrix3d& C, double m) {
+  const Eigen::Matrix3d A = C - m * Eigen::Matrix3d::Identity();
+  const double d1 = A(0, 0), d2 = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0), d3 = A.determinant();
+  if (d1 != 0.0 && d2 != 0.0 && d3 != 0.0)
+    return int(d1 < 0.0) + int((d1 < 0.0) != (d2 < 0.0)) + int((d2 < 0.0) != (d3 < 0.0)) >= 2;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C, Eigen::EigenvaluesOnly);  // closed form: a 3x3 needs no iterations
+  return es.eigenvalues()(1) < m;               // ascending: (1) is the middle one
+}
+
+}  // namespace detail
+
 /// RANSAC + SVD rigid estimator: a RigidEstimator (pipeline/contracts.hpp). Its results have
 /// method "ransac".
 class RansacSvdEstimator {
@@ -96,7 +113,7 @@ class RansacSvdEstimator {
         continue;
       }
       if (settings.prerejection && !keeps_distances(c, sample, max_stretch)) continue;
-      const auto T = fit_rigid(c, &sample);
+      const auto T = fit_rigid_quaternion(c, sample);
       if (!T) continue;
       const int count = count_inliers(c, *T, thr2);
       if (count > best_count) {
@@ -212,9 +229,7 @@ class RansacSvdEstimator {
         C += d * d.transpose();
       }
       C /= double(s.size());
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(C, Eigen::EigenvaluesOnly);  // closed form: a 3x3 needs no iterations
-      if (es.eigenvalues()(1) < min_var) return true;  // ascending: (1) is the middle one
+      if (detail::middle_eigenvalue_below(C, min_var)) return true;
     }
     return false;
   }
