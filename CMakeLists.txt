@@ -59,6 +59,10 @@ list(APPEND IFS_EXPORTED_TARGETS ifs_io)
 # ---- ifs::opencv ---------------------------------------------------------------------------
 if(IFS_WITH_OPENCV)
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d flann video calib3d)
+  # The modules ifs's libraries and tool link. Not imgcodecs: its GDAL, HEIF, OpenEXR, ...
+  # dependencies (about 115 shared libraries) cost every process about 0.1 s of loading, and
+  # ifs encodes and decodes its images itself (image_codec.hpp). Tests may link OpenCV_LIBS.
+  set(IFS_OPENCV_LINK opencv_core opencv_imgproc opencv_features2d opencv_flann opencv_video opencv_calib3d)
   find_package(flann REQUIRED)
   add_subdirectory(src/opencv)
   list(APPEND IFS_EXPORTED_TARGETS ifs_opencv)

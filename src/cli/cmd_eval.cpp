@@ -21,11 +21,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
 #include <ifs/eval/mesh_distance.hpp>
+#include <ifs/io/atomic_write.hpp>
+#include <ifs/opencv/image_codec.hpp>
 #include <ifs/eval/metrics.hpp>
 #include <ifs/eval/waypoints.hpp>
 #include <ifs/io/mesh_ply.hpp>
@@ -220,13 +221,8 @@ void write_png(const std::string& path, const Figure& f) {
     cv::putText(img, t.s, cv::Point(int(t.x), int(t.y)), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1,
                 cv::LINE_AA);
   }
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw OutputError(path, "cannot write the PNG");
+  const std::vector<unsigned char> png = encode_png(img);
+  write_file(path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size())); });
 }
 
 /// --plot FILE.svg or FILE.png.

@@ -15,12 +15,12 @@
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
 #include <ifs/eval/gait_phase.hpp>
 #include <ifs/io/atomic_write.hpp>
+#include <ifs/opencv/image_codec.hpp>
 #include <ifs/opencv/feature_extractor.hpp>
 
 #include "checks.hpp"
@@ -71,10 +71,7 @@ std::vector<unsigned char> thumbnail_jpeg(const Frame& f, int thumb_width) {
     cv::cvtColor(small, bgr, cv::COLOR_RGB2BGR);
   else
     bgr = small;
-  std::vector<unsigned char> buf;
-  if (!cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, 80}))
-    throw std::runtime_error("cannot encode a JPEG thumbnail of frame " + std::to_string(f.index));
-  return buf;
+  return encode_jpeg(bgr, 80);
 }
 
 std::string plot_svg(const std::vector<PickedFrame>& frames, const GaitPhases& g) {

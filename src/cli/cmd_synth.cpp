@@ -22,11 +22,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/threads.hpp>
+#include <ifs/opencv/image_codec.hpp>
 #include <ifs/sim/hallway.hpp>
 #include <ifs/io/marks.hpp>
 #include <ifs/io/tum_io.hpp>
@@ -95,9 +95,7 @@ void write_text(const fs::path& p, const std::string& text) {
 }
 
 void write_png(const fs::path& p, const cv::Mat& m) {
-  std::vector<unsigned char> buf;
-  if (!cv::imencode(".png", m, buf, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-    throw InputError(p.string(), "cannot encode PNG");
+  const std::vector<unsigned char> buf = encode_png(m, 1);
   std::ofstream out(p, std::ios::binary);
   if (!out) throw OutputError(p.string(), "cannot open for writing");
   out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size()));

@@ -8,8 +8,9 @@
 #include <unordered_map>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include <ifs/opencv/image_codec.hpp>
 
 namespace ifs::cli {
 
@@ -270,7 +271,7 @@ std::vector<ModelImage> render_model_views(const ModelScene& scene, const ViewFr
     draw_paths(scene.paths, c, r);
     cv::putText(r.image, v.name, {6, 13}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
     ModelImage img{v.name, {}};
-    cv::imencode(".png", r.image, img.png);
+    img.png = encode_png(r.image);
     out.push_back(std::move(img));
   }
   return out;

@@ -11,8 +11,9 @@ add_library(ifs::opencv ALIAS ifs_opencv)
 set_target_properties(ifs_opencv PROPERTIES EXPORT_NAME opencv OUTPUT_NAME ifs_opencv
                       POSITION_INDEPENDENT_CODE ON)
 # libdeflate (Debian libdeflate-dev) inflates PNG images (png_decoder.cpp); TurboJPEG (Debian
-# libturbojpeg0-dev) decodes JPEG ones (jpeg_decoder.cpp).
-target_link_libraries(ifs_opencv PUBLIC ifs_core PRIVATE ${OpenCV_LIBS} flann::flann_cpp deflate turbojpeg)
+# libturbojpeg0-dev) decodes and encodes JPEG ones; libspng (Debian libspng-dev) encodes PNG
+# and decodes the PNG kinds png_decoder.cpp leaves (image_codec.cpp).
+target_link_libraries(ifs_opencv PUBLIC ifs_core PRIVATE ${IFS_OPENCV_LINK} flann::flann_cpp deflate turbojpeg spng)
 target_include_directories(ifs_opencv PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_features(ifs_opencv PUBLIC cxx_std_17)
 ifs_target_warnings(ifs_opencv)

@@ -4,6 +4,7 @@
 // ICL-NUIM). Listing, lists, poses and intrinsics are read when the source is opened; each
 // next() decodes one color and one depth image, once, and wraps the cv::Mats without copying.
 #include <ifs/opencv/folder_sources.hpp>
+#include <ifs/opencv/image_codec.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -21,7 +22,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/pose.hpp>
@@ -566,7 +567,7 @@ ColorRegistration detect_color_registration(const std::vector<std::pair<std::str
     cv::Mat gray, depth;
     try {
       const std::string bytes = read_text(color_path);
-      gray = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())), cv::IMREAD_GRAYSCALE);
+      gray = decode_image_grey(std::vector<unsigned char>(bytes.begin(), bytes.end()), color_path);
       depth = read_depth_mat(depth_path);
     } catch (const std::exception&) {
       continue;  // next() reports it

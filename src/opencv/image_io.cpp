@@ -3,7 +3,6 @@
 // Checked image reading: the file is read once into memory, checked for truncation (OpenCV
 // decodes a truncated JPEG partially and says so only on stderr) and decoded once.
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,14 +10,11 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include "jpeg_decoder.hpp"
-#include "png_decoder.hpp"
 
 #include <ifs/core/error.hpp>
 #include <ifs/opencv/cv_adaptors.hpp>
+#include <ifs/opencv/image_codec.hpp>
 
 namespace ifs {
 
@@ -76,37 +72,6 @@ void check_png(const std::vector<unsigned char>& b, const std::string& path) {
   if (!ok) throw InputError(path, "truncated or corrupt PNG: no IEND chunk at the end of the file");
 }
 
-/// Binary PNM (P5 gray, P6 color): the pixel bytes must all be there.
-void check_pnm(const std::vector<unsigned char>& b, const std::string& path) {
-  std::size_t i = 2;
-  long long v[3] = {0, 0, 0};
-  for (long long& x : v) {
-    for (;;) {  // whitespace and comments
-      while (i < b.size() && std::isspace(b[i])) ++i;
-      if (i < b.size() && b[i] == '#') {
-        while (i < b.size() && b[i] != '\n') ++i;
-        continue;
-      }
-      break;
-    }
-    if (i >= b.size() || !std::isdigit(b[i])) throw InputError(path, "corrupt PNM header");
-    while (i < b.size() && std::isdigit(b[i])) {
-      x = x * 10 + (b[i++] - '0');
-      if (x > (1LL << 24)) throw InputError(path, "corrupt PNM header (image too large)");
-    }
-  }
-  if (i >= b.size() || !std::isspace(b[i]) || v[0] <= 0 || v[1] <= 0 || v[2] <= 0 || v[2] > 65535)
-    throw InputError(path, "corrupt PNM header");
-  ++i;  // the single whitespace byte before the pixels
-  const long long channels = b[1] == '6' ? 3 : 1;
-  const long long need = v[0] * v[1] * channels * (v[2] > 255 ? 2 : 1);
-  const long long have = static_cast<long long>(b.size() - i);
-  if (have < need)
-    throw InputError(path, "truncated PNM: " + std::to_string(have) + " bytes of pixel data, the header (" +
-                               std::to_string(v[0]) + "x" + std::to_string(v[1]) + ", maxval " +
-                               std::to_string(v[2]) + ") needs " + std::to_string(need));
-}
-
 bool is_png(const std::vector<unsigned char>& b) {
   static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   return b.size() >= 8 && std::equal(png_sig, png_sig + 8, b.begin());
@@ -115,30 +80,14 @@ bool is_png(const std::vector<unsigned char>& b) {
 void check_complete(const std::vector<unsigned char>& b, const std::string& path) {
   if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return check_jpeg(b, path);
   if (is_png(b)) return check_png(b, path);
-  if (b.size() >= 3 && b[0] == 'P' && (b[1] == '5' || b[1] == '6') && std::isspace(b[2]))
-    return check_pnm(b, path);
-  // Other formats (TIFF, BMP, ...): left to the decoder.
+  // A binary PNM's pixel bytes are checked as it is decoded (decode_image); other formats:
+  // decode_image names the file and the formats it reads.
 }
 
 cv::Mat decode(const std::string& path) {
   const std::vector<unsigned char> bytes = read_bytes(path);
   check_complete(bytes, path);
-  if (is_png(bytes)) {  // the kinds RGB-D data sets use, faster than OpenCV's libpng
-    cv::Mat png = detail::decode_png(bytes, path);
-    if (!png.empty()) return png;
-  }
-  if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {  // its errors name the file
-    cv::Mat jpeg = detail::decode_jpeg(bytes, path);
-    if (!jpeg.empty()) return jpeg;
-  }
-  cv::Mat m;
-  try {
-    m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, std::string("cannot decode image: ") + e.what());
-  }
-  if (m.empty()) throw InputError(path, "cannot decode image (corrupt or of an unsupported format)");
-  return m;
+  return decode_image(bytes, path);
 }
 
 std::string describe(const cv::Mat& m) {

@@ -8,8 +8,8 @@ set_target_properties(ifs_openni2 PROPERTIES EXPORT_NAME openni2 OUTPUT_NAME ifs
 target_link_libraries(ifs_openni2 PUBLIC ifs_core PRIVATE PkgConfig::OPENNI2
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)  # the .oni.json sidecar
 if(IFS_WITH_OPENCV)
-  # JPEG decoding/encoding of ONI color streams.
-  target_link_libraries(ifs_openni2 PRIVATE ${OpenCV_LIBS})
+  # JPEG decoding/encoding of ONI color streams (ifs::opencv's image_codec.hpp).
+  target_link_libraries(ifs_openni2 PRIVATE ifs_opencv ${IFS_OPENCV_LINK})
   target_include_directories(ifs_openni2 PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(ifs_openni2 PRIVATE IFS_OPENNI2_WITH_OPENCV=1)
 endif()

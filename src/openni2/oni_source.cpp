@@ -22,7 +22,7 @@
 
 #ifdef IFS_OPENNI2_WITH_OPENCV
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <ifs/opencv/image_codec.hpp>
 #include <opencv2/imgproc.hpp>
 #endif
 
@@ -439,9 +439,14 @@ std::optional<Frame> OniSource::next() {
 // The RGB pixels of a JPEG colour frame (InputError naming the recording when it is not one).
 Image<std::uint8_t> decode_jpeg(const std::vector<unsigned char>& bytes, const std::string& path, const std::string& what) {
 #ifdef IFS_OPENNI2_WITH_OPENCV
-  const cv::Mat in(1, int(bytes.size()), CV_8UC1, const_cast<unsigned char*>(bytes.data()));
-  const cv::Mat bgr = cv::imdecode(in, cv::IMREAD_COLOR);
-  if (bgr.empty()) throw InputError(path, what + " is not a decodable JPEG");
+  cv::Mat bgr;
+  try {
+    bgr = decode_image(bytes, path);
+  } catch (const InputError& e) {
+    throw InputError(path, what + " is not a decodable JPEG (" + e.message() + ")");
+  }
+  if (bgr.type() == CV_8UC1) cv::cvtColor(bgr, bgr, cv::COLOR_GRAY2BGR);
+  if (bgr.type() != CV_8UC3) throw InputError(path, what + " is not an 8-bit colour JPEG");
   Image<std::uint8_t> out(bgr.cols, bgr.rows, 3);
   cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, out.data());
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);

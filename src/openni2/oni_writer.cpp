@@ -22,7 +22,7 @@
 
 #ifdef IFS_OPENNI2_WITH_OPENCV
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <ifs/opencv/image_codec.hpp>
 #include <opencv2/imgproc.hpp>
 #endif
 
@@ -450,8 +450,11 @@ std::size_t write_oni_file(FrameSource& source, const std::string& path, const s
         const cv::Mat rgb_mat(ch, cw, CV_8UC3, rgb.data());
         cv::Mat bgr;
         cv::cvtColor(rgb_mat, bgr, cv::COLOR_RGB2BGR);
-        if (!cv::imencode(".jpg", bgr, packed, {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality}))
-          throw std::runtime_error("cannot write '" + target + "': JPEG encoding of " + which + " failed");
+        try {
+          packed = encode_jpeg(bgr, o.jpeg_quality);
+        } catch (const std::exception& e) {
+          throw std::runtime_error("cannot write '" + target + "': JPEG encoding of " + which + " failed: " + e.what());
+        }
         write_frame(f, nodes[1], ts, packed.data(), packed.size());
 #else
         throw std::runtime_error("cannot write '" + target +

@@ -18,20 +18,15 @@
 
 #include "../../src/opencv/jpeg_decoder.hpp"
 #include "../test_data.hpp"
+#include "image_test_util.hpp"
 
 namespace ifs {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<unsigned char> bytes_of(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-bool same(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(a.reshape(1) != b.reshape(1)) == 0;
-}
+using test::bytes_of;
+using test::same_pixels;
 
 TEST(JpegDecoder, SevenScenesColourDecodesAsOpenCvDecodesIt) {
   for (const char* n : {"000000", "000250", "000999"}) {
@@ -40,7 +35,7 @@ TEST(JpegDecoder, SevenScenesColourDecodesAsOpenCvDecodesIt) {
     const cv::Mat ours = detail::decode_jpeg(b, p.string());
     const cv::Mat cv = cv::imdecode(b, cv::IMREAD_UNCHANGED);
     ASSERT_EQ(ours.type(), CV_8UC3) << p;
-    EXPECT_TRUE(same(ours, cv)) << p;
+    EXPECT_TRUE(same_pixels(ours, cv)) << p;
   }
   // A greyscale JPEG: one channel, as OpenCV gives it.
   cv::Mat grey(48, 64, CV_8UC1);
@@ -49,7 +44,7 @@ TEST(JpegDecoder, SevenScenesColourDecodesAsOpenCvDecodesIt) {
   ASSERT_TRUE(cv::imencode(".jpg", grey, g));
   const cv::Mat ours = detail::decode_jpeg(g, "grey.jpg");
   ASSERT_EQ(ours.type(), CV_8UC1);
-  EXPECT_TRUE(same(ours, cv::imdecode(g, cv::IMREAD_UNCHANGED)));
+  EXPECT_TRUE(same_pixels(ours, cv::imdecode(g, cv::IMREAD_UNCHANGED)));
 }
 
 TEST(JpegDecoder, AJpegDamagedMidStreamIsAnErrorNamingTheFile) {

@@ -18,28 +18,23 @@
 
 #include "../../src/opencv/png_decoder.hpp"
 #include "../test_data.hpp"
+#include "image_test_util.hpp"
 
 namespace ifs {
 namespace {
 
-std::vector<unsigned char> slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), {});
-}
-
-bool identical(const cv::Mat& a, const cv::Mat& b) {
-  return a.type() == b.type() && a.size() == b.size() && cv::norm(a, b, cv::NORM_INF) == 0.0;
-}
+using test::same_pixels;
+using test::bytes_of;
 
 TEST(PngDecoder, SevenScenesDepthDecodesAsOpenCvDecodesIt) {
   for (int i : {0, 1, 250, 999}) {
     char name[40];
     std::snprintf(name, sizeof name, "frame-%06d.depth.png", i);
-    const std::vector<unsigned char> png = slurp(test::data("7scenes-seq") / name);
+    const std::vector<unsigned char> png = bytes_of(test::data("7scenes-seq") / name);
     const cv::Mat ours = detail::decode_png(png, name);
     ASSERT_FALSE(ours.empty()) << name;
     EXPECT_EQ(ours.type(), CV_16UC1);
-    EXPECT_TRUE(identical(ours, cv::imdecode(png, cv::IMREAD_UNCHANGED))) << name;
+    EXPECT_TRUE(same_pixels(ours, cv::imdecode(png, cv::IMREAD_UNCHANGED))) << name;
   }
 }
 
@@ -66,7 +61,7 @@ TEST(PngDecoder, EveryKindAndFilterDecodesAsOpenCvDecodesIt) {
         ASSERT_TRUE(cv::imencode(".png", *m, png, {cv::IMWRITE_PNG_STRATEGY, strategy, cv::IMWRITE_PNG_COMPRESSION, level}));
         const cv::Mat ours = detail::decode_png(png, "x.png");
         ASSERT_FALSE(ours.empty());
-        EXPECT_TRUE(identical(ours, *m)) << "type " << m->type() << " strategy " << strategy << " level " << level;
+        EXPECT_TRUE(same_pixels(ours, *m)) << "type " << m->type() << " strategy " << strategy << " level " << level;
       }
 }
 
@@ -90,7 +85,7 @@ std::string error_of(const std::vector<unsigned char>& png) {
 }
 
 TEST(PngDecoder, ACorruptFileIsAnErrorNamingIt) {
-  const std::vector<unsigned char> good = slurp(test::data("7scenes-seq") / "frame-000000.depth.png");
+  const std::vector<unsigned char> good = bytes_of(test::data("7scenes-seq") / "frame-000000.depth.png");
   std::vector<unsigned char> bad = good;
   bad[good.size() / 2] ^= 0x40;  // inside the image data: the chunk's CRC no longer matches
   EXPECT_NE(error_of(bad).find("depth/17.png"), std::string::npos);

@@ -101,15 +101,15 @@ inline cv::Mat depth_mat(const Frame& f) {
   return {};
 }
 
-/// Reads a color image (JPEG, PNG, PPM, ...) as CV_8UC3 BGR, decoding it once. 8-bit gray and
-/// BGRA images are converted to BGR. Throws InputError naming `path` when the file is missing
+/// Reads a color image (JPEG, PNG, binary PPM or PGM; decode_image in image_codec.hpp) as
+/// CV_8UC3 BGR, decoding it once. 8-bit gray and BGRA images are converted to BGR. Throws InputError naming `path` when the file is missing
 /// or empty, when a JPEG lacks its end-of-image marker or a PNG its IEND chunk (truncated
 /// files, which OpenCV would otherwise decode partially), when a binary PNM holds fewer pixel
 /// bytes than its header says, when the image cannot be decoded, or when it is not 8-bit.
 cv::Mat read_color_mat(const std::string& path);
 
-/// Reads a depth image as CV_16UC1 (PNG, binary PGM "P5" with maxval > 255, which is
-/// big-endian by the format and which OpenCV byte-swaps correctly, TIFF). Same checks as
+/// Reads a depth image as CV_16UC1 (PNG, or binary PGM "P5" with maxval > 255, which is
+/// big-endian by the format; other formats, TIFF among them, are refused). Same checks as
 /// read_color_mat; an image that is not 16-bit single-channel throws InputError naming it.
 cv::Mat read_depth_mat(const std::string& path);
 
