@@ -58,6 +58,9 @@ def resolve(root, header, kind, target):
     return None
 
 
+COMPILER_INTRINSICS = {'immintrin.h'}
+
+
 def check_eigen_only(root, modules):
     allowed_ifs = tuple('ifs/%s/' % m for m in modules) + tuple('ifs/%s.hpp' % m for m in modules)
     headers = [h for m in modules for h in module_headers(root, m)]
@@ -70,7 +73,9 @@ def check_eigen_only(root, modules):
                 ok = ifs.startswith(allowed_ifs)
             else:
                 std = kind == '<' and '/' not in target and '.' not in target  # <vector>, <cmath>
-                ok = std or (kind == '<' and target.startswith('Eigen/'))
+                # The compiler's own x86 intrinsics (GCC and Clang ship them): no library.
+                intrinsics = kind == '<' and target in COMPILER_INTRINSICS
+                ok = std or intrinsics or (kind == '<' and target.startswith('Eigen/'))
             if not ok:
                 why = 'a foreign library' if KNOWN_FOREIGN.match(target) else 'not std, Eigen or an Eigen-only module'
                 bad.append('%s:%d: includes %s%s%s (%s)' % (h, n, kind, target, '>' if kind == '<' else '"', why))
