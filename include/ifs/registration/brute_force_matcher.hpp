@@ -2,7 +2,8 @@
 // Copyright (c) 2026 The ifs authors
 // Exact (brute-force) descriptor matching of an origin frame against a candidate frame:
 // Hamming distance for binary descriptors, L2 for float descriptors, Lowe's ratio test on the
-// two nearest candidates, optional mutual (cross) check and distance cap. Header only, std only.
+// two nearest candidates, optional mutual (cross) check and distance cap. Header only: std and,
+// on x86-64, the compiler's <immintrin.h> for the AVX-512 kernel chosen at run time.
 #pragma once
 
 #include <cmath>
@@ -463,7 +464,8 @@ inline bool passes_ratio_test(float best, float second, float ratio) noexcept {
 }
 
 /// Exact matching by exhaustive search: every origin row against every candidate row.
-/// Binary descriptors: Hamming distance on 64-bit words (POPCNT where the CPU has it); float
+/// Binary descriptors: Hamming distance on 64-bit words (AVX-512 VPOPCNTQ for 256-bit rows, else
+/// POPCNT, where the CPU has them; the same matches whichever runs); float
 /// descriptors: L2 distance. For each origin row, the two nearest candidate rows (ties: lower
 /// index) decide the ratio test. Deterministic. Cost: origin rows x candidate rows distances.
 class BruteForceMatcher {
