@@ -142,17 +142,8 @@ cv::Mat decode_image(const std::vector<unsigned char>& bytes, const std::string&
 
 cv::Mat decode_image_grey(const std::vector<unsigned char>& bytes, const std::string& path) {
   if (is_jpeg(bytes)) {
-    std::unique_ptr<void, int (*)(tjhandle)> h(tjInitDecompress(), &tjDestroy);
-    int w = 0, ht = 0, sub = 0, cs = 0;
-    if (!h || tjDecompressHeader3(h.get(), bytes.data(), static_cast<unsigned long>(bytes.size()), &w, &ht, &sub, &cs) != 0 ||
-        w <= 0 || ht <= 0)
-      return decode_image_grey(encode_png(decode_image(bytes, path)), path);  // names the file's fault
-    cv::Mat grey(ht, w, CV_8UC1);
-    if (tjDecompress2(h.get(), bytes.data(), static_cast<unsigned long>(bytes.size()), grey.data, w, int(grey.step), ht,
-                      TJPF_GRAY, 0) != 0 &&
-        tjGetErrorCode(h.get()) == TJERR_FATAL)
-      throw InputError(path, std::string("cannot decode JPEG: ") + tjGetErrorStr2(h.get()));
-    return grey;
+    cv::Mat luma = detail::decode_jpeg(bytes, path, /*grey=*/true);
+    if (!luma.empty()) return luma;  // else CMYK: decode_image says so
   }
   cv::Mat m = decode_image(bytes, path);
   if (m.depth() == CV_16U) {

@@ -10,7 +10,7 @@
 
 namespace ifs::detail {
 
-cv::Mat decode_jpeg(const std::vector<unsigned char>& jpeg, const std::string& path) {
+cv::Mat decode_jpeg(const std::vector<unsigned char>& jpeg, const std::string& path, bool grey_out) {
   std::unique_ptr<void, int (*)(tjhandle)> h(tjInitDecompress(), &tjDestroy);
   if (!h) throw InputError(path, "cannot start the JPEG decoder");
   int w = 0, ht = 0, subsampling = 0, colorspace = 0;
@@ -20,7 +20,7 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& jpeg, const std::string& p
     throw InputError(path, std::string("corrupt JPEG header: ") + tjGetErrorStr2(h.get()));
   if (w <= 0 || ht <= 0) throw InputError(path, "corrupt JPEG header: no image size");
   if (colorspace == TJCS_CMYK || colorspace == TJCS_YCCK) return cv::Mat();
-  const bool grey = colorspace == TJCS_GRAY;
+  const bool grey = grey_out || colorspace == TJCS_GRAY;
   cv::Mat out(ht, w, grey ? CV_8UC1 : CV_8UC3);
   if (tjDecompress2(h.get(), jpeg.data(), static_cast<unsigned long>(jpeg.size()), out.data, w, int(out.step), ht,
                     grey ? TJPF_GRAY : TJPF_BGR, 0) != 0) {

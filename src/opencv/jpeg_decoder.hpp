@@ -17,7 +17,8 @@ namespace ifs::detail {
 /// libjpeg cannot decode, or whose data ends early ("premature end of data segment": the
 /// lower part of the image would be grey); libjpeg's other warnings (extraneous bytes before a
 /// marker) leave a whole image and are accepted. An empty Mat for a colour space it does not
-/// convert (CMYK), which the caller decodes otherwise.
-cv::Mat decode_jpeg(const std::vector<unsigned char>& jpeg, const std::string& path);
+/// convert (CMYK), which the caller decodes otherwise. With `grey`, always CV_8UC1: the luma as
+/// decoded (what cv::imdecode(IMREAD_GRAYSCALE) gives).
+cv::Mat decode_jpeg(const std::vector<unsigned char>& jpeg, const std::string& path, bool grey = false);
 
 }  // namespace ifs::detail

@@ -229,20 +229,20 @@ inline bool cpu_has_avx512_popcnt() noexcept {
   return has;
 }
 
-/// Candidate rows of 4 words in blocks of 8, word-major within a block (block q, word k,
-/// lane l at (q * 4 + k) * 8 + l); the lanes past the last row are zero.
+/// Candidate rows of 32 bytes (4 words) in blocks of 8, word-major within a block (block q,
+/// word k, lane l at (q * 4 + k) * 8 + l); the lanes past the last row are zero.
 struct PackedBlocks4 {
   std::vector<std::uint64_t> data;
-  int rows = 0, blocks = 0;
+  int blocks = 0;
 };
 
-inline PackedBlocks4 pack_blocks4(const PackedBits& b) {
+inline PackedBlocks4 pack_blocks4(const Descriptors& d) {
   PackedBlocks4 p;
-  p.rows = b.rows;
-  p.blocks = (b.rows + 7) / 8;
+  p.blocks = (d.rows + 7) / 8;
   p.data.assign(std::size_t(p.blocks) * 32, 0);
-  for (int j = 0; j < b.rows; ++j)
-    for (int k = 0; k < 4; ++k) p.data[(std::size_t(j / 8) * 4 + std::size_t(k)) * 8 + std::size_t(j % 8)] = b.row(j)[k];
+  for (int j = 0; j < d.rows; ++j)
+    for (int k = 0; k < 4; ++k)
+      std::memcpy(&p.data[(std::size_t(j / 8) * 4 + std::size_t(k)) * 8 + std::size_t(j % 8)], d.binary_row(j) + 8 * k, 8);
   return p;
 }
 
@@ -310,7 +310,7 @@ __attribute__((target("avx512f,avx512vpopcntdq"))) IFS_DETAIL_ALWAYS_INLINE void
 }
 
 __attribute__((target("avx512f,avx512vpopcntdq"))) inline void scan_binary_avx512_w4(const PackedBits& a,
-                                                                                      const PackedBits& b, bool cols,
+                                                                                      const Descriptors& b, bool cols,
                                                                                       Scan& s) {
   const PackedBlocks4 blk = pack_blocks4(b);
   constexpr int kMax = std::numeric_limits<int>::max();
@@ -365,11 +365,12 @@ inline bool binary_kernel_available(BinaryKernel k) noexcept {
 /// applies to 4-word rows only (other widths take the next kernel down).
 inline void scan_binary(const Descriptors& a, const Descriptors& b, bool cols, Scan& s,
                         BinaryKernel k = BinaryKernel::kAuto) {
-  const PackedBits pa = pack_bits(a), pb = pack_bits(b);
+  const PackedBits pa = pack_bits(a);
 #ifdef IFS_DETAIL_AVX512_DISPATCH
-  if ((k == BinaryKernel::kAuto || k == BinaryKernel::kAvx512) && pa.words == 4 && cpu_has_avx512_popcnt())
-    return scan_binary_avx512_w4(pa, pb, cols, s);
+  if ((k == BinaryKernel::kAuto || k == BinaryKernel::kAvx512) && a.cols == 32 && cpu_has_avx512_popcnt())
+    return scan_binary_avx512_w4(pa, b, cols, s);  // the candidates go straight into blocks
 #endif
+  const PackedBits pb = pack_bits(b);
 #ifdef IFS_DETAIL_POPCNT_DISPATCH
   if (k != BinaryKernel::kGeneric && cpu_has_popcnt()) return scan_binary_popcnt(pa, pb, cols, s);
 #endif
