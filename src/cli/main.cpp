@@ -4,6 +4,10 @@
 #include <exception>
 #include <iostream>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <CLI/CLI.hpp>
 
 #include <ifs/core/error.hpp>
@@ -29,9 +33,23 @@ constexpr AddCommand kCommands[] = {
     ifs::cli::add_pick_command,
 };
 
+// The frame buffers (a 640x480 image is 0.3-0.9 MB, its pyramids and clouds more) are freed and
+// allocated again every frame. glibc's defaults map each such block afresh, or hand the top of
+// the heap back to the kernel when it is freed, so that every frame pays its first-touch page
+// faults again (about a third of the kernel time of `ifs run`, more on a virtual machine). The
+// tool keeps them instead: blocks below 32 MB come from the heap, and the heap is trimmed only
+// beyond 256 MB free. Peak memory is unchanged; it is only not given back before exit.
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory();
   CLI::App app{"ifs: camera trajectories and 3D models from shaky RGB-D recordings "
                "(Intelligent Frame Selector)"};
   app.require_subcommand(1);

@@ -25,7 +25,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <ifs/core/error.hpp>
+#include <ifs/core/ordered_pool.hpp>
 #include <ifs/core/pose.hpp>
+#include <ifs/core/threads.hpp>
 #include <ifs/io/line_reader.hpp>
 #include <ifs/io/redwood_log.hpp>
 #include <ifs/io/tum_io.hpp>
@@ -324,36 +326,45 @@ struct FrameFiles {
 /// (a 5x5 box) of one of the strongest 10% of the Sobel gradient magnitudes |gx| + |gy|.
 std::vector<std::uint8_t> near_strong_edges(const cv::Mat& gray) {
   const int w = gray.cols, h = gray.rows;
-  std::vector<int> mag(std::size_t(w) * h, 0);
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  std::vector<std::uint16_t> mag(n, 0);  // at most 4 * 255 + 4 * 255 = 2040
   std::vector<std::size_t> hist(2041, 0);
   for (int y = 1; y + 1 < h; ++y) {
     const std::uint8_t* a = gray.ptr<std::uint8_t>(y - 1);
     const std::uint8_t* b = gray.ptr<std::uint8_t>(y);
     const std::uint8_t* c = gray.ptr<std::uint8_t>(y + 1);
+    std::uint16_t* m = mag.data() + std::size_t(y) * std::size_t(w);
     for (int x = 1; x + 1 < w; ++x) {
       const int gx = (a[x + 1] + 2 * b[x + 1] + c[x + 1]) - (a[x - 1] + 2 * b[x - 1] + c[x - 1]);
       const int gy = (c[x - 1] + 2 * c[x] + c[x + 1]) - (a[x - 1] + 2 * a[x] + a[x + 1]);
-      const int m = std::abs(gx) + std::abs(gy);
-      mag[std::size_t(y) * w + x] = m;
-      ++hist[std::size_t(m)];
+      m[x] = std::uint16_t(std::abs(gx) + std::abs(gy));
     }
+    for (int x = 1; x + 1 < w; ++x) ++hist[m[x]];
   }
   const std::size_t total = std::size_t(std::max(0, w - 2)) * std::size_t(std::max(0, h - 2));
   std::size_t above = 0;
   int threshold = 2040;
   while (threshold > 0 && (above + hist[std::size_t(threshold)]) * 10 <= total) above += hist[std::size_t(threshold--)];
-  threshold = std::max(threshold + 1, 40);  // a flat image has no strong edges
-  std::vector<std::uint8_t> row(std::size_t(w) * h, 0), out(std::size_t(w) * h, 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (mag[std::size_t(y) * w + x] >= threshold)
-        for (int dx = -2; dx <= 2; ++dx)
-          if (x + dx >= 0 && x + dx < w) row[std::size_t(y) * w + x + dx] = 1;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (row[std::size_t(y) * w + x])
-        for (int dy = -2; dy <= 2; ++dy)
-          if (y + dy >= 0 && y + dy < h) out[std::size_t(y + dy) * w + x] = 1;
+  const auto strong = std::uint16_t(std::max(threshold + 1, 40));  // a flat image has no strong edges
+  // The 5x5 box, as a 5-wide pass along the rows and then a 5-high one down the columns (each
+  // clipped at the image's border).
+  std::vector<std::uint8_t> row(n, 0), out(n, 0);
+  for (int y = 0; y < h; ++y) {
+    const std::uint16_t* m = mag.data() + std::size_t(y) * std::size_t(w);
+    std::uint8_t* r = row.data() + std::size_t(y) * std::size_t(w);
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t any = 0;
+      for (int dx = std::max(0, x - 2), e = std::min(w - 1, x + 2); dx <= e; ++dx) any |= std::uint8_t(m[dx] >= strong);
+      r[x] = any;
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    std::uint8_t* o = out.data() + std::size_t(y) * std::size_t(w);
+    for (int dy = std::max(0, y - 2), e = std::min(h - 1, y + 2); dy <= e; ++dy) {
+      const std::uint8_t* r = row.data() + std::size_t(dy) * std::size_t(w);
+      for (int x = 0; x < w; ++x) o[x] |= r[x];
+    }
+  }
   return out;
 }
 
@@ -363,31 +374,31 @@ struct EdgeAgreement {
 
 /// Counts, over the depth discontinuities of one frame, those that land on a strong color
 /// edge under each hypothesis (only discontinuities inside the color image under both).
-void count_edge_agreement(const cv::Mat& depth, double mpu, const PinholeIntrinsics& dk, const cv::Mat& gray,
-                          const PinholeIntrinsics& ck, EdgeAgreement& out) {
+EdgeAgreement edge_agreement(const cv::Mat& depth, double mpu, const PinholeIntrinsics& dk, const cv::Mat& gray,
+                             const PinholeIntrinsics& ck) {
   const int w = depth.cols, h = depth.rows;
   const std::vector<std::uint8_t> near = near_strong_edges(gray);
-  std::vector<std::uint8_t> edge(std::size_t(w) * h, 0);
-  auto metres = [&](int x, int y) {
-    const std::uint16_t r = depth.at<std::uint16_t>(y, x);
-    return r == 0 || r == 0xFFFF ? 0.0 : double(r) * mpu;
-  };
-  for (int y = 2; y + 3 < h; ++y)
+  std::vector<std::uint8_t> edge(std::size_t(w) * std::size_t(h), 0);
+  auto metres = [mpu](std::uint16_t r) { return r == 0 || r == 0xFFFF ? 0.0 : double(r) * mpu; };
+  auto jump = [](double d0, double d1) { return d1 > 0.0 && std::abs(d1 - d0) > std::max(0.03, 0.04 * std::min(d0, d1)); };
+  for (int y = 2; y + 3 < h; ++y) {
+    const std::uint16_t* r0 = depth.ptr<std::uint16_t>(y);
+    const std::uint16_t* r1 = depth.ptr<std::uint16_t>(y + 1);
+    std::uint8_t* e0 = edge.data() + std::size_t(y) * std::size_t(w);
+    std::uint8_t* e1 = e0 + w;
     for (int x = 2; x + 3 < w; ++x) {
-      const double d0 = metres(x, y);
+      const double d0 = metres(r0[x]);
       if (d0 <= 0.0) continue;
-      for (const auto& [nx, ny] : {std::pair<int, int>{x + 1, y}, std::pair<int, int>{x, y + 1}}) {
-        const double d1 = metres(nx, ny);
-        if (d1 <= 0.0 || std::abs(d1 - d0) <= std::max(0.03, 0.04 * std::min(d0, d1))) continue;
-        if (d0 < d1)
-          edge[std::size_t(y) * w + x] = 1;
-        else
-          edge[std::size_t(ny) * w + nx] = 1;
-      }
+      // The nearer pixel of a jump to the right neighbour, then of one to the neighbour below.
+      if (const double d1 = metres(r0[x + 1]); jump(d0, d1)) (d0 < d1 ? e0[x] : e0[x + 1]) = 1;
+      if (const double d1 = metres(r1[x]); jump(d0, d1)) (d0 < d1 ? e0[x] : e1[x]) = 1;
     }
-  for (int y = 0; y < h; ++y)
+  }
+  EdgeAgreement out;
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* e = edge.data() + std::size_t(y) * std::size_t(w);
     for (int x = 0; x < w; ++x) {
-      if (!edge[std::size_t(y) * w + x]) continue;
+      if (!e[x]) continue;
       const long ux = std::lround(ck.cx + ck.fx * (x - dk.cx) / dk.fx);
       const long uy = std::lround(ck.cy + ck.fy * (y - dk.cy) / dk.fy);
       if (ux < 0 || uy < 0 || ux >= gray.cols || uy >= gray.rows || x >= gray.cols || y >= gray.rows) continue;
@@ -395,6 +406,8 @@ void count_edge_agreement(const cv::Mat& depth, double mpu, const PinholeIntrins
       out.registered += near[std::size_t(y) * gray.cols + x];
       out.unregistered += near[std::size_t(uy) * gray.cols + std::size_t(ux)];
     }
+  }
+  return out;
 }
 
 std::string two_decimals(double v) {
@@ -560,28 +573,51 @@ PinholeIntrinsics kinect_v1_color_intrinsics(int width, int height) {
 
 ColorRegistration detect_color_registration(const std::vector<std::pair<std::string, std::string>>& files,
                                             const PinholeIntrinsics& depth_k, double metres_per_unit) {
+  // The frames are measured at once, one job each (the counts are sums: the same whatever the
+  // order), and summed in their order.
+  struct Sample {
+    bool used = false;
+    EdgeAgreement a;
+    int width = 0, height = 0;
+  };
+  const unsigned threads = std::min<unsigned>(resolve_threads(0), unsigned(files.size()));
+  OrderedPool<Sample> pool(threads > 1 ? threads : 0);
+  for (const auto& paths : files)
+    pool.submit([&paths, &depth_k, metres_per_unit] {
+      const auto& [color_path, depth_path] = paths;
+      Sample s;
+      cv::Mat gray, depth;
+      try {
+        const std::string bytes = read_text(color_path);
+        gray = decode_image_grey(std::vector<unsigned char>(bytes.begin(), bytes.end()), color_path);
+        depth = read_depth_mat(depth_path);
+      } catch (const std::exception&) {
+        return s;  // next() reports it
+      }
+      if (gray.empty() || depth.empty() || gray.depth() != CV_8U) return s;
+      PinholeIntrinsics dk = depth_k;
+      if (dk.width == 0 || dk.height == 0) {
+        dk.width = depth.cols;
+        dk.height = depth.rows;
+      }
+      if (dk.width != depth.cols || dk.height != depth.rows || !(dk.fx != 0.0 && dk.fy != 0.0)) return s;
+      s.used = true;
+      s.width = gray.cols;
+      s.height = gray.rows;
+      s.a = edge_agreement(depth, metres_per_unit, dk, gray, kinect_v1_color_intrinsics(s.width, s.height));
+      return s;
+    });
   EdgeAgreement a;
   int cw = 0, ch = 0;
   std::size_t frames = 0;
-  for (const auto& [color_path, depth_path] : files) {
-    cv::Mat gray, depth;
-    try {
-      const std::string bytes = read_text(color_path);
-      gray = decode_image_grey(std::vector<unsigned char>(bytes.begin(), bytes.end()), color_path);
-      depth = read_depth_mat(depth_path);
-    } catch (const std::exception&) {
-      continue;  // next() reports it
-    }
-    if (gray.empty() || depth.empty() || gray.depth() != CV_8U) continue;
-    PinholeIntrinsics dk = depth_k;
-    if (dk.width == 0 || dk.height == 0) {
-      dk.width = depth.cols;
-      dk.height = depth.rows;
-    }
-    if (dk.width != depth.cols || dk.height != depth.rows || !(dk.fx != 0.0 && dk.fy != 0.0)) continue;
-    cw = gray.cols;
-    ch = gray.rows;
-    count_edge_agreement(depth, metres_per_unit, dk, gray, kinect_v1_color_intrinsics(cw, ch), a);
+  while (pool.in_flight() > 0) {
+    const Sample s = pool.pop();
+    if (!s.used) continue;
+    a.edges += s.a.edges;
+    a.registered += s.a.registered;
+    a.unregistered += s.a.unregistered;
+    cw = s.width;
+    ch = s.height;
     ++frames;
   }
   ColorRegistration r;
