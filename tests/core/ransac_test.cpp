@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -141,6 +142,38 @@ TEST(Ransac, TheDegenerateSampleTestAgreesWithTheEigenvalues) {
   }
   EXPECT_GT(below, 2000);
   EXPECT_GT(above, 2000);
+}
+
+// The four-at-a-time inlier count is the Eigen expression's count, bit for bit: with the
+// threshold set to one point's squared distance as Eigen computes it, that point (and every
+// one at the same distance) must count, and one ulp below it must not, for every point of
+// every hypothesis, on the scalar kernel and on the CPU's own.
+TEST(RansacInlierCount, IsTheEigenExpressions) {
+  std::mt19937_64 rng(11);
+  auto unit = [&rng] { return double(rng() >> 11) * 0x1.0p-53 * 2.0 - 1.0; };  // [-1, 1), every library alike
+  Correspondences c;
+  for (int i = 0; i < 61; ++i) {  // not a multiple of the four-wide step: the tail runs too
+    const Eigen::Vector3d p(2.0 * unit(), 1.5 * unit(), 2.0 + 1.5 * unit());
+    c.candidate.push_back(p);
+    c.origin.push_back(p + 0.05 * Eigen::Vector3d(unit(), unit(), unit()));
+  }
+  const detail::CoordinateArrays a(c);
+  int checks = 0;
+  for (int h = 0; h < 40; ++h) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(unit(), unit(), unit()).normalized();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.2 * unit(), axis).toRotationMatrix();
+    const Eigen::Vector3d t = 0.05 * Eigen::Vector3d(unit(), unit(), unit());
+    std::vector<double> d2;
+    for (std::size_t i = 0; i < c.size(); ++i) d2.push_back((c.origin[i] - (R * c.candidate[i] + t)).squaredNorm());
+    for (double thr2 : d2)
+      for (double thr : {thr2, std::nextafter(thr2, 0.0)}) {
+        const int want = int(std::count_if(d2.begin(), d2.end(), [thr](double v) { return v <= thr; }));
+        EXPECT_EQ(detail::count_within(a, R, t, thr, /*generic=*/true), want) << h;
+        EXPECT_EQ(detail::count_within(a, R, t, thr), want) << h;
+        ++checks;
+      }
+  }
+  EXPECT_EQ(checks, 40 * 61 * 2);
 }
 
 TEST(Ransac, RecoversKnownTransformWithHalfOutliersAndNoise) {

@@ -18,6 +18,7 @@
 #include <immintrin.h>
 #endif
 
+#include <ifs/core/cpu_features.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/core/features.hpp>
 
@@ -216,9 +217,11 @@ inline bool cpu_has_popcnt() noexcept {
 #endif
 
 // 256-bit descriptors (ORB, the default) with AVX-512's VPOPCNTQ where the CPU has it: eight
-// candidate rows at once. The distances are the same integers, and each origin row takes the
-// candidates in increasing index (and each candidate the origin rows), so the result is the
-// scalar scan's, bit for bit.
+// candidate rows against four origin rows at a time (each block of candidates loaded once for
+// the four), the nearest two kept per lane without branches. The distances are the same
+// integers and the lanes merge into the scalar scan's nearest, second and index (ties: the
+// lower index), and each candidate takes the origin rows in increasing index, so the result is
+// the scalar scan's, bit for bit.
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define IFS_DETAIL_AVX512_DISPATCH 1
 inline bool cpu_has_avx512_popcnt() noexcept {
@@ -247,52 +250,42 @@ inline PackedBlocks4 pack_blocks4(const Descriptors& d) {
 }
 
 /// Origin rows i0 .. i0+R-1 against every candidate block: each block's words are loaded once
-/// for the R rows.
+/// for the R rows. Each lane keeps the nearest and second-nearest distance of its own
+/// candidates (l, l + 8, ...) and the block of its nearest, without branches; the lanes are
+/// merged at the end: the nearest is the smallest lane minimum, on ties the lowest candidate
+/// index, and the second-nearest the smallest of the other lanes' minima and that lane's
+/// second: the two smallest of all distances, as the scalar scan keeps them.
 template <int R>
 __attribute__((target("avx512f,avx512vpopcntdq"))) IFS_DETAIL_ALWAYS_INLINE void scan_rows_avx512_w4(
     const PackedBits& a, const PackedBlocks4& blk, int i0, __mmask8 tail, long long* col_bits, long long* col_index,
     Scan& s) {
   constexpr int kMax = std::numeric_limits<int>::max();
   const int nb = blk.blocks;
-  __m512i x[R][4], second[R], row[R];
-  int b1[R], b2[R], bi[R];
+  __m512i x[R][4], b1[R], b2[R], bq[R], row[R];
   for (int r = 0; r < R; ++r) {
     const std::uint64_t* w = a.row(i0 + r);
     for (int k = 0; k < 4; ++k) x[r][k] = _mm512_set1_epi64((long long)w[k]);
-    second[r] = _mm512_set1_epi64(kMax);
+    b1[r] = b2[r] = _mm512_set1_epi64(kMax);
+    bq[r] = _mm512_setzero_si512();
     row[r] = _mm512_set1_epi64(i0 + r);
-    b1[r] = b2[r] = kMax;
-    bi[r] = -1;
   }
-  alignas(64) long long dist[8];
   for (int q = 0; q < nb; ++q) {
     const std::uint64_t* y = blk.data.data() + std::size_t(q) * 32;
     const __m512i y0 = _mm512_loadu_si512(y), y1 = _mm512_loadu_si512(y + 8);
     const __m512i y2 = _mm512_loadu_si512(y + 16), y3 = _mm512_loadu_si512(y + 24);
+    const __m512i qv = _mm512_set1_epi64(q);
     const __mmask8 valid = q + 1 == nb ? tail : __mmask8(0xFF);
     for (int r = 0; r < R; ++r) {  // increasing origin row: ties in the column minima keep the lower one
       __m512i d = _mm512_popcnt_epi64(_mm512_xor_si512(x[r][0], y0));
       d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(x[r][1], y1)));
       d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(x[r][2], y2)));
       d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(x[r][3], y3)));
-      __mmask8 m = _mm512_mask_cmplt_epi64_mask(valid, d, second[r]);
-      if (m) {
-        _mm512_store_si512(dist, d);
-        for (; m; m = __mmask8(m & (m - 1))) {  // in increasing candidate index
-          const int l = __builtin_ctz(unsigned(m));
-          const int dl = int(dist[l]);
-          if (dl < b2[r]) {
-            if (dl < b1[r]) {
-              b2[r] = b1[r];
-              b1[r] = dl;
-              bi[r] = q * 8 + l;
-            } else {
-              b2[r] = dl;
-            }
-          }
-        }
-        second[r] = _mm512_set1_epi64(b2[r]);
-      }
+      // A strictly nearer candidate takes the lead (the earlier one stays on ties) and the old
+      // lead becomes the second; else it may become the second.
+      const __mmask8 nearer = _mm512_mask_cmplt_epi64_mask(valid, d, b1[r]);
+      b2[r] = _mm512_mask_mov_epi64(_mm512_mask_min_epi64(b2[r], valid, b2[r], d), nearer, b1[r]);
+      b1[r] = _mm512_mask_mov_epi64(b1[r], nearer, d);
+      bq[r] = _mm512_mask_mov_epi64(bq[r], nearer, qv);
       if (col_bits) {
         long long* cb = col_bits + std::size_t(q) * 8;
         const __mmask8 mc = _mm512_mask_cmplt_epi64_mask(valid, d, _mm512_loadu_si512(cb));
@@ -301,11 +294,23 @@ __attribute__((target("avx512f,avx512vpopcntdq"))) IFS_DETAIL_ALWAYS_INLINE void
       }
     }
   }
+  alignas(64) long long v1[8], v2[8], vq[8];
   for (int r = 0; r < R; ++r) {
+    _mm512_store_si512(v1, b1[r]);
+    _mm512_store_si512(v2, b2[r]);
+    _mm512_store_si512(vq, bq[r]);
+    int lead = -1;
+    long long best = kMax, best_index = 0;
+    for (int l = 0; l < 8; ++l) {
+      const long long index = vq[l] * 8 + l;
+      if (v1[l] < best || (v1[l] == best && v1[l] != kMax && index < best_index)) lead = l, best = v1[l], best_index = index;
+    }
+    long long second = kMax;
+    for (int l = 0; l < 8; ++l) second = std::min(second, l == lead ? v2[l] : v1[l]);
     const std::size_t i = std::size_t(i0 + r);
-    s.best_index[i] = bi[r];
-    if (bi[r] >= 0) s.best[i] = float(b1[r]);
-    if (b2[r] != kMax) s.second[i] = float(b2[r]);
+    s.best_index[i] = lead < 0 ? -1 : int(best_index);
+    if (lead >= 0) s.best[i] = float(best);
+    if (second != kMax) s.second[i] = float(second);
   }
 }
 
@@ -323,6 +328,7 @@ __attribute__((target("avx512f,avx512vpopcntdq"))) inline void scan_binary_avx51
   long long* cb = cols ? col_bits.data() : nullptr;
   long long* ci = cols ? col_index.data() : nullptr;
   int i = 0;
+  for (; i + 4 <= a.rows; i += 4) scan_rows_avx512_w4<4>(a, blk, i, tail, cb, ci, s);
   for (; i + 2 <= a.rows; i += 2) scan_rows_avx512_w4<2>(a, blk, i, tail, cb, ci, s);
   for (; i < a.rows; ++i) scan_rows_avx512_w4<1>(a, blk, i, tail, cb, ci, s);
   if (cols)
@@ -439,13 +445,6 @@ __attribute__((target("avx2"))) inline void scan_float_avx2(const Descriptors& a
     scan_float_impl<true>(a, b, s);
   else
     scan_float_impl<false>(a, b, s);
-}
-inline bool cpu_has_avx2() noexcept {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has;
 }
 #endif
 

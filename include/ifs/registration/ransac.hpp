@@ -16,6 +16,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <ifs/core/cpu_features.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/registration/rigid.hpp>
 #include <ifs/registration/rigid_result.hpp>
@@ -74,6 +75,71 @@ inline bool middle_eigenvalue_below(const Eigen::Matrix3d& C, double m) {
   return es.eigenvalues()(1) < m;               // ascending: (1) is the middle one
 }
 
+/// The correspondences as six coordinate arrays (origin x, y, z, candidate x, y, z): the layout
+/// in which the inlier count of a hypothesis runs four points at a time.
+struct CoordinateArrays {
+  std::vector<double> ox, oy, oz, cx, cy, cz;
+  explicit CoordinateArrays(const Correspondences& c) {
+    for (auto* v : {&ox, &oy, &oz, &cx, &cy, &cz}) v->resize(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      ox[i] = c.origin[i].x(), oy[i] = c.origin[i].y(), oz[i] = c.origin[i].z();
+      cx[i] = c.candidate[i].x(), cy[i] = c.candidate[i].y(), cz[i] = c.candidate[i].z();
+    }
+  }
+};
+
+#if defined(__GNUC__) || defined(__clang__)
+#define IFS_DETAIL_INLINE_ALWAYS inline __attribute__((always_inline))
+#else
+#define IFS_DETAIL_INLINE_ALWAYS inline
+#endif
+
+/// How many i have |origin_i - (R candidate_i + t)|^2 <= thr2. Each sum is taken in the order
+/// in which Eigen evaluates (c.origin[i] - (R * c.candidate[i] + t)).squaredNorm() (rows 0 and 1
+/// of the product as one packet, column by column, row 2 from its last column), so the count is
+/// that expression's, bit for bit (RansacInlierCount.IsTheEigenExpressions asserts it); no
+/// fused multiply-adds, which would round differently.
+IFS_DETAIL_INLINE_ALWAYS int count_within_body(const CoordinateArrays& a, const Eigen::Matrix3d& R,
+                                                const Eigen::Vector3d& t, double thr2) noexcept {
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), t0 = t(0), t1 = t(1), t2 = t(2);
+  const double *ox = a.ox.data(), *oy = a.oy.data(), *oz = a.oz.data();
+  const double *cx = a.cx.data(), *cy = a.cy.data(), *cz = a.cz.data();
+  const std::size_t n = a.ox.size();
+  int k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = ox[i] - (((r00 * cx[i] + r01 * cy[i]) + r02 * cz[i]) + t0);
+    const double dy = oy[i] - (((r10 * cx[i] + r11 * cy[i]) + r12 * cz[i]) + t1);
+    const double dz = oz[i] - (((r22 * cz[i] + r21 * cy[i]) + r20 * cx[i]) + t2);
+    k += ((dx * dx + dy * dy) + dz * dz) <= thr2 ? 1 : 0;
+  }
+  return k;
+}
+
+inline int count_within_generic(const CoordinateArrays& a, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                                double thr2) noexcept {
+  return count_within_body(a, R, t, thr2);
+}
+
+// AVX2 (four doubles a step) where the CPU has it. Not FMA: AVX2 alone has no fused multiply-add
+// for the compiler to contract the products into.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define IFS_DETAIL_AVX2_COUNT 1
+__attribute__((target("avx2"))) inline int count_within_avx2(const CoordinateArrays& a, const Eigen::Matrix3d& R,
+                                                             const Eigen::Vector3d& t, double thr2) noexcept {
+  return count_within_body(a, R, t, thr2);
+}
+#endif
+
+/// count_within_body on the widest kernel the CPU runs (`generic` forces the scalar one).
+inline int count_within(const CoordinateArrays& a, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double thr2,
+                        bool generic = false) noexcept {
+#ifdef IFS_DETAIL_AVX2_COUNT
+  if (!generic && cpu_has_avx2()) return count_within_avx2(a, R, t, thr2);
+#endif
+  return count_within_generic(a, R, t, thr2);
+}
+
 }  // namespace detail
 
 /// RANSAC + SVD rigid estimator: a RigidEstimator (pipeline/contracts.hpp). Its results have
@@ -105,6 +171,7 @@ class RansacSvdEstimator {
     int degenerate = 0;
     int it = 0;
     const double max_stretch = 2.0 * settings.inlier_threshold_m;
+    const detail::CoordinateArrays coords(c);
     for (; it < max_iter; ++it) {
       draw_sample(rng, n, sample);
       if (is_degenerate(c, sample)) {
@@ -115,7 +182,7 @@ class RansacSvdEstimator {
       if (settings.prerejection && !keeps_distances(c, sample, max_stretch)) continue;
       const auto T = fit_rigid_quaternion(c, sample);
       if (!T) continue;
-      const int count = count_inliers(c, *T, thr2);
+      const int count = detail::count_within(coords, T->linear(), T->translation(), thr2);
       if (count > best_count) {
         best_count = count;
         best = *T;
@@ -234,14 +301,6 @@ class RansacSvdEstimator {
     return false;
   }
 
-  static int count_inliers(const Correspondences& c, const Pose& T, double thr2) {
-    int k = 0;
-    const Eigen::Matrix3d R = T.linear();
-    const Eigen::Vector3d t = T.translation();
-    for (std::size_t i = 0; i < c.size(); ++i) k += (c.origin[i] - (R * c.candidate[i] + t)).squaredNorm() <= thr2;
-    return k;
-  }
-
   static std::vector<int> inliers_of(const Correspondences& c, const Pose& T, double thr2) {
     std::vector<int> out;
     const Eigen::Matrix3d R = T.linear();
@@ -263,3 +322,6 @@ class RansacSvdEstimator {
 };
 
 }  // namespace ifs
+
+#undef IFS_DETAIL_INLINE_ALWAYS
+#undef IFS_DETAIL_AVX2_COUNT
