@@ -207,13 +207,6 @@ __attribute__((target("popcnt"))) inline void scan_binary_popcnt(const PackedBit
                                                                   bool cols, Scan& s) noexcept {
   scan_binary_kernel(a, b, cols, s);
 }
-inline bool cpu_has_popcnt() noexcept {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("popcnt") != 0;
-  }();
-  return has;
-}
 #endif
 
 // 256-bit descriptors (ORB, the default) with AVX-512's VPOPCNTQ where the CPU has it: eight
@@ -224,13 +217,6 @@ inline bool cpu_has_popcnt() noexcept {
 // the scalar scan's, bit for bit.
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define IFS_DETAIL_AVX512_DISPATCH 1
-inline bool cpu_has_avx512_popcnt() noexcept {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512vpopcntdq") != 0;
-  }();
-  return has;
-}
 
 /// Candidate rows of 32 bytes (4 words) in blocks of 8, word-major within a block (block q,
 /// word k, lane l at (q * 4 + k) * 8 + l); the lanes past the last row are zero.
