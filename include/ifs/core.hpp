@@ -6,6 +6,7 @@
 
 #include <ifs/core/camera.hpp>
 #include <ifs/core/config.hpp>
+#include <ifs/core/cpu_features.hpp>
 #include <ifs/core/depth_noise_model.hpp>
 #include <ifs/core/error.hpp>
 #include <ifs/core/feature_settings.hpp>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // `ifs run`: its outputs on real data, and what it says about input it cannot track.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <cstdio>
@@ -140,6 +141,26 @@ TEST(RunCli, KltWithTheBackEndOnItsOwnThreadGivesTheSameOutputAndCountsTheKeptIm
   const fs::path a = expect_the_same_output_on_one_and_two_threads("run-klt", "--correspondence klt");
   const nlohmann::json run = nlohmann::json::parse(slurp(a / "run.json"));
   EXPECT_GT(run["backend"]["bytes_per_keyframe"].get<std::size_t>(), 1536000u);
+}
+
+// The concurrent pipeline on a rendered hallway trial (PNG colour and depth, gait roll and
+// blur) gives the sequential pipeline's output byte for byte, as on 7-Scenes above: odometry
+// alone and with the back-end.
+TEST(RunCli, OneThreadAndTwoGiveTheSameOutputOnAHallwayTrial) {
+  const fs::path trial = scratch("hallway-threads-trial");
+  ASSERT_EQ(run_ifs("synth hallway --trial medium1 --length 6 --quiet --out " + q(trial), 120).exit_code, 0);
+  for (const std::string mode : {"--no-backend", ""}) {
+    const fs::path a = scratch("hallway-threads-1"), b = scratch("hallway-threads-2");
+    const std::string common = " --model none --quiet " + mode;
+    ASSERT_EQ(run_ifs("run " + q(trial) + common + " --threads 1 --out " + q(a), 120).exit_code, 0);
+    ASSERT_EQ(run_ifs("run " + q(trial) + common + " --threads 2 --out " + q(b), 120).exit_code, 0);
+    const std::string keyframes = slurp(a / "keyframes.txt");
+    EXPECT_GT(std::count(keyframes.begin(), keyframes.end(), '\n'), 5) << mode;  // a trajectory to compare
+    EXPECT_EQ(keyframes, slurp(b / "keyframes.txt")) << mode;
+    EXPECT_EQ(slurp(a / "trajectory.tum"), slurp(b / "trajectory.tum")) << mode;
+    EXPECT_EQ(slurp(a / "windows.csv"), slurp(b / "windows.csv")) << mode;
+    EXPECT_EQ(slurp(a / "frames.csv"), slurp(b / "frames.csv")) << mode;
+  }
 }
 
 // windows.csv rows as columns (the histogram and checks columns hold no commas).
