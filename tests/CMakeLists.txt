@@ -31,6 +31,7 @@ set(IFS_SLOW_TESTS
     CompareTableOne.CumulatedDeviationAtTheHallwaysMarksIsTheWaypointFigure
     CompareSweep.RansacInlierDistanceOverThePublishedRange
     Waypoints.AnIfsRunOfAHallwayWithMarksMeetsEveryMark
+    RunCli.OneThreadAndTwoGiveTheSameOutputOnAHallwayTrial
     PickCli.HallwayHalfCyclesMatchTheGaitModelAndTheListRunsUnderTheManualSelector
     # the report rendered in Chromium: the browser's time, not ifs's (the compare runs behind
     # them are in CompareCli.WritesTheTablesAndReportsTheFailingMethod)
