@@ -132,17 +132,14 @@ inline std::optional<Pose> fit_rigid_quaternion(const Correspondences& c, const 
     }
     return m.determinant();
   };
+  double diag[4];
   int best = 0;
-  double diag = std::abs(minor(0, 0));
-  for (int k = 1; k < 4; ++k) {
-    const double d = std::abs(minor(k, k));
-    if (d > diag) {
-      diag = d;
-      best = k;
-    }
+  for (int k = 0; k < 4; ++k) {
+    diag[k] = minor(k, k);
+    if (std::abs(diag[k]) > std::abs(diag[best])) best = k;
   }
   Eigen::Vector4d column;
-  for (int r = 0; r < 4; ++r) column(r) = ((r + best) % 2 ? -1.0 : 1.0) * minor(best, r);
+  for (int r = 0; r < 4; ++r) column(r) = r == best ? diag[best] : ((r + best) % 2 ? -1.0 : 1.0) * minor(best, r);
   const double norm = column.norm(), scale = std::max(e, 1e-300);
   // A well-separated largest eigenvalue gives an adjugate of the order of the spectrum cubed.
   if (!(norm > 1e-6 * scale * scale * scale)) return fit_rigid(c, &indices);
