@@ -18,6 +18,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "image_signature.hpp"
 #include "jpeg_decoder.hpp"
 #include "png_decoder.hpp"
 
@@ -29,16 +30,9 @@ namespace {
 
 using Ctx = std::unique_ptr<spng_ctx, void (*)(spng_ctx*)>;
 
-bool is_png(const std::vector<unsigned char>& b) {
-  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  return b.size() >= 8 && std::equal(sig, sig + 8, b.begin());
-}
-bool is_jpeg(const std::vector<unsigned char>& b) {
-  return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF;
-}
-bool is_pnm(const std::vector<unsigned char>& b) {
-  return b.size() >= 3 && b[0] == 'P' && (b[1] == '5' || b[1] == '6') && std::isspace(b[2]);
-}
+using detail::is_jpeg;
+using detail::is_png;
+using detail::is_pnm;
 
 void swap_bytes_16(cv::Mat& m) {
   for (int y = 0; y < m.rows; ++y) {

@@ -16,6 +16,8 @@
 #include <ifs/opencv/cv_adaptors.hpp>
 #include <ifs/opencv/image_codec.hpp>
 
+#include "image_signature.hpp"
+
 namespace ifs {
 
 namespace {
@@ -72,14 +74,9 @@ void check_png(const std::vector<unsigned char>& b, const std::string& path) {
   if (!ok) throw InputError(path, "truncated or corrupt PNG: no IEND chunk at the end of the file");
 }
 
-bool is_png(const std::vector<unsigned char>& b) {
-  static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  return b.size() >= 8 && std::equal(png_sig, png_sig + 8, b.begin());
-}
-
 void check_complete(const std::vector<unsigned char>& b, const std::string& path) {
-  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return check_jpeg(b, path);
-  if (is_png(b)) return check_png(b, path);
+  if (detail::is_jpeg(b)) return check_jpeg(b, path);
+  if (detail::is_png(b)) return check_png(b, path);
   // A binary PNM's pixel bytes are checked as it is decoded (decode_image); other formats:
   // decode_image names the file and the formats it reads.
 }
