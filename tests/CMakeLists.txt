@@ -46,6 +46,8 @@ set(IFS_SLOW_TESTS
     RunContext.TheGroundTruthPathIsThatOfTheFramesUsedAndAMissingAteIsSaid)
 string(JOIN ":" IFS_SLOW_FILTER ${IFS_SLOW_TESTS})
 
+option(IFS_UNITY_TESTS "Compile the test binaries in unity batches" ON)
+set(IFS_UNITY_TEST_BATCH 8 CACHE STRING "Test files per unity batch")
 # Each folder is one test binary; its *.cpp files are globbed so components add their own.
 function(ifs_add_test_binary name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -53,6 +55,13 @@ function(ifs_add_test_binary name dir)
     return()
   endif()
   add_executable(${name} ${srcs})
+  # Unity batches: a test binary's files compiled eight at a time in one translation unit, so
+  # the inline code they share (Eigen, the pipeline's templates, gtest) is compiled once a batch
+  # instead of once a file (the sanitizer build's test files took 645 s of compiler time against
+  # 1641 s one by one, the latter with other builds sharing the 2-core machine: about half). A file-scope name that two files of a folder both define
+  # breaks a batch, so helpers that files share live in tests/test_util.hpp and
+  # tests/cli/cli_json.hpp; -DIFS_UNITY_TESTS=OFF compiles file by file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${IFS_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${IFS_UNITY_TEST_BATCH})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE IFS_TEST_DATA_DIR="${IFS_DATA_DIR}"

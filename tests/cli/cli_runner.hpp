@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "test_data.hpp"
+#include "test_util.hpp"
 
 namespace ifs::test {
 
@@ -24,13 +25,6 @@ struct CliResult {
   std::string out;
   std::string err;
 };
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Runs `ifs ARGS` (ARGS is shell-quoted by the caller) with a timeout so a hang fails the test;
 /// `env` (e.g. "NAME=value", shell-quoted by the caller) is set for it.

@@ -18,7 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 TEST(ColorRegistrationCli, InfoPrintsBothIntrinsicsAndTheDecision) {
   const CliResult r = run_ifs("info --last 0 " + q(data("7scenes-seq")), 120);

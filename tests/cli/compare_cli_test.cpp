@@ -143,7 +143,7 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 
 // Loads `report` in headless Chromium with software WebGL (SwiftShader) and returns the DOM
 // after the page's scripts ran.
-std::string rendered_dom(const std::string& browser, const fs::path& report, const fs::path& scratch_dir) {
+std::string rendered_dom_with_webgl(const std::string& browser, const fs::path& report, const fs::path& scratch_dir) {
   const std::string flags = " --headless --no-sandbox --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader "
                             "--disable-background-networking --disable-dev-shm-usage --virtual-time-budget=10000 "
                             "--user-data-dir='" + (scratch_dir / "chromium-profile-models").string() + "' ";
@@ -179,7 +179,7 @@ TEST_F(CompareCli, ModelViewsRenderInHeadlessChromium) {
   }
   const std::string browser = chromium_path();
   ASSERT_FALSE(browser.empty()) << "headless Chromium is needed (apt-get install chromium)";
-  const std::string dom = rendered_dom(browser, o / "report.html", *out_);
+  const std::string dom = rendered_dom_with_webgl(browser, o / "report.html", *out_);
   // The browser decoded every picture, and the viewer (three.js, WebGL in SwiftShader) drew the
   // model: its canvas counts the pixels that differ from the background after the first frame.
   EXPECT_EQ(count_of(dom, "data-decoded=\"480x360\""), 3u);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/cli_json.hpp"
 #include "cli/cli_runner.hpp"
 
 namespace ifs::test {
@@ -17,7 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json run_json(const fs::path& out) { return nlohmann::json::parse(slurp(out / "run.json")); }
 
 // Five 7-Scenes frames, consecutive keyframes, point-to-point ICP: each step is the dense
 // registration of two filtered depth frames, so the filter's parameters show in the poses.

@@ -13,22 +13,19 @@
 #include <ifs/io/redwood_log.hpp>
 #include <ifs/io/tum_io.hpp>
 
+#include "cli/cli_json.hpp"
 #include "cli/cli_runner.hpp"
 
 namespace {
 
 using ifs::test::data;
+using ifs::test::json_of;
 using ifs::test::q;
 using ifs::test::run_ifs;
 using ifs::test::scratch;
 
 const std::string kGt = q(data("tum-trajectories/freiburg1_xyz-groundtruth.txt"));
 const std::string kEst = q(data("tum-trajectories/freiburg1_xyz-rgbdslam.txt"));
-
-nlohmann::json json_of(const ifs::test::CliResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return nlohmann::json::parse(r.out);
-}
 
 void write(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }
 

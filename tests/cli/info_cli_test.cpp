@@ -11,7 +11,6 @@
 namespace ifs::test {
 namespace {
 
-bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 TEST(InfoCli, SevenScenesFolder) {
   const CliResult r = run_ifs("info " + q(data("7scenes-seq")), 120);

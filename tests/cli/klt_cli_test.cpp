@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/cli_json.hpp"
 #include "cli/cli_runner.hpp"
 #include "opencv/folder_fixtures.hpp"
 
@@ -15,11 +16,6 @@ namespace ifs::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json run_json(const fs::path& out) {
-  std::ifstream in(out / "run.json");
-  return nlohmann::json::parse(in);
-}
 
 // KLT chained through the IFS window on the first 300 frames: one segment, and an ATE bound
 // with margin over the measured figure (measured: 0.0305 m, 49 keyframes, 1 segment; direct

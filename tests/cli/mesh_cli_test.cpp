@@ -16,22 +16,19 @@
 #include <ifs/io/redwood_log.hpp>
 #include <ifs/io/tum_io.hpp>
 
+#include "cli/cli_json.hpp"
 #include "cli/cli_runner.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ifs::test::data;
+using ifs::test::json_of;
 using ifs::test::q;
 using ifs::test::run_ifs;
 using ifs::test::scratch;
 
 const std::string kSeq = q(data("7scenes-seq"));
-
-nlohmann::json json_of(const ifs::test::CliResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return nlohmann::json::parse(r.out);
-}
 
 TEST(MeshCli, HelpListsTheOptions) {
   const auto r = run_ifs("mesh --help");

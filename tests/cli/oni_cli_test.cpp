@@ -16,7 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 std::string kinect() { return data("oni/kinect-v1-12frames.oni").string(); }
 

@@ -24,17 +24,13 @@
 #include <ifs/io/tum_io.hpp>
 
 #include "../src/cli/mark_log.hpp"
+#include "cli/cli_json.hpp"
 #include "cli/cli_runner.hpp"
 
 namespace ifs::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json json_of(const CliResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return nlohmann::json::parse(r.out);
-}
 
 // frames.csv: index -> (segment, pose column).
 std::map<std::size_t, std::pair<int, std::string>> frame_rows(const fs::path& csv) {

@@ -10,11 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <ifs/eval/gait_phase.hpp>
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::kPi;
+
 
 // The sharpest frame of frames first..last (the earlier of equals).
 std::size_t argmax(const std::vector<double>& s, std::size_t first, std::size_t last) {

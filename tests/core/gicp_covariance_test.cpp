@@ -11,11 +11,13 @@
 
 #include <ifs/registration/icp.hpp>
 #include <ifs/registration/point_cloud.hpp>
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::kPi;
+
 
 // A noise-free depth image (float metres) of the plane z = z0 + a x in the camera frame.
 Frame tilted_plane(double z0, double a) {

@@ -11,16 +11,16 @@
 
 #include <ifs/registration/icp.hpp>
 #include <ifs/registration/point_cloud.hpp>
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::kPi;
+using test::rotation_error_deg;
+using test::translation_error_m;
 
-double rotation_error_deg(const Pose& a, const Pose& b) {
-  return rotation_angle_rad((a.linear().transpose() * b.linear()).eval()) * 180.0 / kPi;
-}
-double translation_error_m(const Pose& a, const Pose& b) { return (a.translation() - b.translation()).norm(); }
+
 
 Pose motion(double angle_deg, const Eigen::Vector3d& axis, const Eigen::Vector3d& t) {
   return make_pose(t, Eigen::Quaterniond(Eigen::AngleAxisd(angle_deg * kPi / 180.0, axis.normalized())));

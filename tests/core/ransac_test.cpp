@@ -8,9 +8,12 @@
 
 #include <ifs/registration/ransac.hpp>
 #include <ifs/registration/rigid.hpp>
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
+
+using test::rotation_error_deg;
 
 Pose known_transform() {
   return make_pose({0.30, -0.12, 0.45}, Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized())));
@@ -34,9 +37,6 @@ Correspondences synthetic(const Pose& T, int n, double outlier_fraction, double 
   return c;
 }
 
-double rotation_error_deg(const Pose& a, const Pose& b) {
-  return rotation_angle_rad((a.linear().transpose() * b.linear()).eval()) * 180.0 / 3.14159265358979323846;
-}
 
 TEST(FitRigid, ExactRecoveryWithoutNoise) {
   const Pose T = known_transform();

@@ -13,16 +13,15 @@
 #include <ifs/io/atomic_write.hpp>
 
 #include "test_data.hpp"
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
 
+using test::slurp;
+
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 TEST(WriteThenRename, TheFileAppearsWholeAndThePartialGoes) {
   const fs::path dir = test::scratch("atomic_write");

@@ -17,9 +17,13 @@
 #include <ifs/mapping/pose_graph_error.hpp>
 
 #include "test_data.hpp"
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
+
+using test::slurp;
+using test::put;
 
 namespace fs = std::filesystem;
 
@@ -33,14 +37,7 @@ fs::path scratch(const std::string& name) {
   return dir / name;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-void put(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 Pose pose(double rx, double ry, double rz, double x, double y, double z) {
   return make_pose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond(Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) *

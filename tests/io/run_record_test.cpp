@@ -16,20 +16,17 @@
 #include <ifs/io/run_record.hpp>
 
 #include "test_data.hpp"
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
 
+using test::slurp;
+using test::put;
+
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 /// Replaces the one occurrence of `from` in the file.
 void edit(const fs::path& p, const std::string& from, const std::string& to) {

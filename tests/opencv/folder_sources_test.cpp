@@ -17,9 +17,12 @@
 
 #include "opencv/folder_fixtures.hpp"
 #include "test_data.hpp"
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
+
+using test::median;
 
 namespace fs = std::filesystem;
 
@@ -52,10 +55,6 @@ DepthStats depth_stats(const Frame& f) {
   return s;
 }
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 TEST(SevenScenes, ReadsAllThousandFramesWithPlausibleDepthAndGroundTruth) {
   const std::string folder = test::data("7scenes-seq").string();

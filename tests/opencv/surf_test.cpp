@@ -26,9 +26,12 @@
 
 #include "../../src/opencv/surf.hpp"
 #include "opencv/feature_fixtures.hpp"
+#include "test_util.hpp"
 
 namespace ifs {
 namespace {
+
+using test::median;
 
 using detail::Surf;
 using detail::SurfParams;
@@ -145,11 +148,6 @@ struct RotationFigures {
   double within_10deg = 0.0;       // share of pairs with an angle error below 10 deg
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 /// `img` and `img` rotated by `degrees` about its centre (cv::getRotationMatrix2D: positive is
 /// counter-clockwise on screen): keypoints of the original inside the central disc are paired
