@@ -3,7 +3,8 @@
 # Reproduces the mesh-quality figures of README.md ("Mesh quality"):
 #  (a) 7scenes-seq at the defaults: the mesh of the run's keyframes at their estimated poses
 #      (SE(3)-aligned to the ground truth) against the mesh of the same keyframes at their
-#      ground-truth poses: symmetric Chamfer distance (target <= 2.5 cm);
+#      ground-truth poses: symmetric Chamfer distance (target <= 2.5 cm), as the trajectory
+#      alignment leaves them and after the rigid ICP refinement of `ifs eval mesh --refine`;
 #  (b) the synthetic hallway, trial slow1, 44 m: the mesh of the run's keyframes at their
 #      ground-truth poses and at their estimated poses (SE(3)-aligned), each against the true
 #      surfaces: median / p95 vertex distance.
@@ -25,9 +26,11 @@ import json, sys
 name, path = sys.argv[1], sys.argv[2]
 j = json.load(open(path))
 if "chamfer" in j:
-    a, b = j["est_to_ref"], j["ref_to_est"]
-    print(f"{name}: Chamfer {j['chamfer']*100:.2f} cm (est->ref mean {a['mean']*100:.2f} median {a['median']*100:.2f} "
-          f"p90 {a['p90']*100:.2f} cm; ref->est mean {b['mean']*100:.2f} median {b['median']*100:.2f} p90 {b['p90']*100:.2f} cm)")
+    for label, r in [("", j)] + ([(" refined", j["refined"])] if "refined" in j else []):
+        a, b = r["est_to_ref"], r["ref_to_est"]
+        moved = f" (moved {r['translation_m']*100:.2f} cm, {r['rotation_deg']:.3f} deg)" if label else ""
+        print(f"{name}{label}: Chamfer {r['chamfer']*100:.2f} cm{moved} (est->ref mean {a['mean']*100:.2f} median {a['median']*100:.2f} "
+              f"p90 {a['p90']*100:.2f} cm; ref->est mean {b['mean']*100:.2f} median {b['median']*100:.2f} p90 {b['p90']*100:.2f} cm)")
 else:
     s = j["to_surfaces"]
     print(f"{name}: {s['count']} vertices, median {s['median']*100:.2f} cm, p95 {s['p95']*100:.2f} cm, "
@@ -40,7 +43,7 @@ PY
 "$IFS_BIN" eval ape "$SEQ" "$OUT/7scenes-run/trajectory.tum" --json > "$OUT/7scenes-ape.json"
 "$IFS_BIN" mesh "$SEQ" --trajectory "$SEQ" --stamps "$OUT/7scenes-run/trajectory.tum" --out "$OUT/7scenes-gt.ply"
 "$IFS_BIN" mesh "$SEQ" --trajectory "$OUT/7scenes-run/trajectory.tum" --align-to "$SEQ" --out "$OUT/7scenes-est.ply"
-"$IFS_BIN" eval mesh "$OUT/7scenes-est.ply" "$OUT/7scenes-gt.ply" --json "$OUT/7scenes-chamfer.json"
+"$IFS_BIN" eval mesh "$OUT/7scenes-est.ply" "$OUT/7scenes-gt.ply" --refine --json "$OUT/7scenes-chamfer.json"
 
 # ---- (b) hallway slow1, 44 m -------------------------------------------------------------------
 H=${HALLWAY:-$OUT/slow1}
@@ -53,7 +56,7 @@ fi
 "$IFS_BIN" mesh "$H" --trajectory "$OUT/slow1-run/trajectory.tum" --align-to "$H/groundtruth.txt" --out "$OUT/slow1-est.ply"
 "$IFS_BIN" eval mesh "$OUT/slow1-gt.ply" --hallway "$H" --json "$OUT/slow1-gt-surfaces.json"
 "$IFS_BIN" eval mesh "$OUT/slow1-est.ply" --hallway "$H" --json "$OUT/slow1-est-surfaces.json"
-"$IFS_BIN" eval mesh "$OUT/slow1-est.ply" "$OUT/slow1-gt.ply" --json "$OUT/slow1-chamfer.json"
+"$IFS_BIN" eval mesh "$OUT/slow1-est.ply" "$OUT/slow1-gt.ply" --refine --json "$OUT/slow1-chamfer.json"
 
 echo "---- figures ($OUT) ----"
 python3 -c "import json;j=json.load(open('$OUT/7scenes-ape.json'));print(f\"7scenes keyframe ATE RMSE {j['rmse']*100:.2f} cm over {j['pairs']} keyframes\")"

@@ -41,6 +41,7 @@ set(IFS_SLOW_TESTS
     # (InfoCli.RangeOfASevenScenesFolder, the conformance suites' typed pipelines, compare's
     # own tests, RunCli's outputs)
     InfoCli.SevenScenesFolder
+    MeshCli.SevenScenesEstimateIsWithinTwoAndAHalfCentimetresOfTheGroundTruthModel
     RunOdometry.DefaultsEqualTheTypedPipelineOnRealFrames
     CompareJobs.RunsAtOnceGiveTheSameRowsAndTheTablesSaySo
     RunContext.TheGroundTruthPathIsThatOfTheFramesUsedAndAMissingAteIsSaid)

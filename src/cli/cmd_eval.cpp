@@ -399,18 +399,27 @@ struct MeshEvalArgs {
   std::string est, ref, hallway_dir;
   std::string json;  ///< "-": stdout; else a file
   bool json_given = false;
+  bool refine = false;  ///< also the distances after refine_model_alignment
+  double refine_max_pair_m = ModelAlignmentSettings{}.max_pair_distance_m;
 };
 
-std::vector<Eigen::Vector3d> mesh_points(const std::string& path) {
+struct MeshPoints {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+};
+
+MeshPoints read_mesh_points(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "no such file");
-  const TriangleMesh m = read_mesh_ply(path);
+  TriangleMesh m = read_mesh_ply(path);
   if (m.vertices.empty()) throw InputError(path, "the mesh has no vertices");
-  std::vector<Eigen::Vector3d> p;
-  p.reserve(m.vertices.size());
-  for (const auto& v : m.vertices) p.push_back(v.cast<double>());
-  return p;
+  MeshPoints out;
+  out.points.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) out.points.push_back(v.cast<double>());
+  out.triangles = std::move(m.triangles);
+  return out;
 }
+std::vector<Eigen::Vector3d> mesh_points(const std::string& path) { return read_mesh_points(path).points; }
 
 /// The hallway's box from DIR/hallway.json (written by `ifs synth hallway`).
 hallway::HallwaySpec read_hallway_box(const std::string& dir) {
@@ -450,7 +459,9 @@ void run_mesh_eval(const MeshEvalArgs& a) {
   const std::vector<Eigen::Vector3d> est = mesh_points(a.est);
   nlohmann::json j = {{"metric", "mesh"}, {"estimate", a.est}};
   if (!a.ref.empty()) {
-    const ChamferResult r = chamfer_distance(est, mesh_points(a.ref), a.est, a.ref);
+    const MeshPoints ref_mesh = read_mesh_points(a.ref);
+    const std::vector<Eigen::Vector3d>& ref = ref_mesh.points;
+    const ChamferResult r = chamfer_distance(est, ref, a.est, a.ref);
     j["reference"] = a.ref;
     j["est_to_ref"] = distance_json(r.a_to_b);
     j["ref_to_est"] = distance_json(r.b_to_a);
@@ -461,7 +472,44 @@ void run_mesh_eval(const MeshEvalArgs& a) {
       print_distances("reference to estimate", r.b_to_a);
       std::printf("symmetric Chamfer (mean of the two means) %.6f m\n", r.chamfer);
     }
+    if (a.refine) {
+      ModelAlignmentSettings ms;
+      ms.max_pair_distance_m = a.refine_max_pair_m;
+      ModelAlignment al;
+      try {
+        // Point-to-plane against REF's vertex normals (point-to-point for a PLY without faces).
+        const std::vector<Eigen::Vector3d> normals =
+            ref_mesh.triangles.empty() ? std::vector<Eigen::Vector3d>{} : vertex_normals(ref, ref_mesh.triangles);
+        al = refine_model_alignment(est, ref, normals, ms);
+      } catch (const InvalidArgument& e) {
+        throw InputError(a.est, std::string("--refine: ") + e.what() + " (against " + a.ref + ")");
+      }
+      const ChamferResult rr = chamfer_distance(transformed_points(est, al.T_b_a), ref, a.est, a.ref);
+      const PoseDifference moved = pose_difference(Pose::Identity(), al.T_b_a);
+      const Eigen::Quaterniond qr(al.T_b_a.linear());
+      j["refined"] = {{"max_pair_distance_m", ms.max_pair_distance_m},
+                      {"iterations", al.iterations},
+                      {"converged", al.converged},
+                      {"point_to_plane", al.point_to_plane},
+                      {"pairs", al.pairs},
+                      {"translation_m", moved.translation_m},
+                      {"rotation_deg", moved.rotation_deg},
+                      {"T_ref_est", {al.T_b_a.translation().x(), al.T_b_a.translation().y(), al.T_b_a.translation().z(),
+                                     qr.x(), qr.y(), qr.z(), qr.w()}},
+                      {"est_to_ref", distance_json(rr.a_to_b)},
+                      {"ref_to_est", distance_json(rr.b_to_a)},
+                      {"chamfer", rr.chamfer}};
+      if (a.json != "-") {
+        std::printf("after rigid ICP refinement of the estimate (%s, %d iterations%s, moved %.4f m, %.3f deg):\n",
+                    al.point_to_plane ? "point-to-plane" : "point-to-point", al.iterations,
+                    al.converged ? "" : ", not converged", moved.translation_m, moved.rotation_deg);
+        print_distances("estimate to reference", rr.a_to_b);
+        print_distances("reference to estimate", rr.b_to_a);
+        std::printf("symmetric Chamfer (mean of the two means) %.6f m\n", rr.chamfer);
+      }
+    }
   } else {
+    if (a.refine) throw InvalidArgument("ifs eval mesh: --refine needs REF.ply (the hallway's surfaces are exact)");
     std::vector<double> d;
     d.reserve(est.size());
     for (const auto& p : est) d.push_back(hallway::surface_distance(*box, p));
@@ -551,6 +599,12 @@ void add_eval_command(CLI::App& app) {
   c->add_option("EST", mesh->est, "Mesh to evaluate (binary PLY, e.g. ifs run's mesh.ply or ifs mesh's output)")
       ->required();
   c->add_option("REF", mesh->ref, "Reference mesh (binary PLY) in the same frame (see ifs mesh --align-to)");
+  c->add_flag("--refine", mesh->refine,
+              "Also the distances after a rigid ICP refinement of EST onto REF (point-to-point, from the given "
+              "alignment: what a trajectory alignment leaves of the models' rigid offset; JSON key `refined`)");
+  c->add_option("--refine-max-distance", mesh->refine_max_pair_m, "Pairs farther apart are left out of the refinement [m]")
+      ->capture_default_str()
+      ->check(in_range(1e-4, 10.0));
   c->add_option("--hallway", mesh->hallway_dir,
                 "Folder written by `ifs synth hallway` (hallway.json): distances of EST's vertices to its walls, "
                 "floor and ceiling instead of a reference mesh; EST must be in the hallway frame");

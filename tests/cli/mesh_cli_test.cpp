@@ -38,7 +38,7 @@ TEST(MeshCli, HelpListsTheOptions) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
   const auto e = run_ifs("eval mesh --help");
   EXPECT_EQ(e.exit_code, 0);
-  for (const char* s : {"EST", "REF", "--hallway", "--json"}) EXPECT_NE(e.out.find(s), std::string::npos) << s;
+  for (const char* s : {"EST", "REF", "--hallway", "--json", "--refine"}) EXPECT_NE(e.out.find(s), std::string::npos) << s;
 }
 
 TEST(MeshCli, AMovedTrajectoryAlignedBackGivesTheGroundTruthMesh) {
@@ -90,6 +90,74 @@ TEST(MeshCli, AMovedTrajectoryAlignedBackGivesTheGroundTruthMesh) {
                           " --out " + q(dir / "three.ply"));
   ASSERT_EQ(st.exit_code, 0) << st.err;
   EXPECT_NE(st.out.find("fused 3 of 30 frames"), std::string::npos) << st.out;
+}
+
+TEST(MeshCli, RefineRemovesASmallRigidOffsetOfTheModel) {
+  // The reference of the test above, and the same frames at their ground-truth poses turned by
+  // 1.5 deg about a tilted axis through the scene and moved 2 cm: the offset a trajectory
+  // alignment leaves. --refine finds the inverse motion; what remains is the two meshes'
+  // different vertex sampling (the moved frames cut the world-aligned voxels elsewhere: 7.4 mm
+  // measured), against 2.6 cm unrefined.
+  const fs::path dir = scratch("mesh-cli-refine");
+  const auto gt = run_ifs("mesh " + kSeq + " --last 29 --every 5 --trajectory " + kSeq + " --out " + q(dir / "gt.ply") +
+                          " --quiet");
+  ASSERT_EQ(gt.exit_code, 0) << gt.err;
+  ifs::Pose M = ifs::Pose::Identity();
+  M.linear() = Eigen::AngleAxisd(1.5 * 3.14159265358979323846 / 180.0, Eigen::Vector3d(0.3, -0.5, 1.0).normalized())
+                   .toRotationMatrix();
+  M.translation() = Eigen::Vector3d(0.02, 0.0, -0.01);
+  ifs::Trajectory moved;
+  for (int i = 0; i < 30; ++i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frame-%06d.pose.txt", i);
+    moved.push_back(i / 30.0, M * ifs::read_pose_matrix((data("7scenes-seq") / name).string()));
+  }
+  ifs::write_tum((dir / "moved.tum").string(), moved);
+  const auto mv = run_ifs("mesh " + kSeq + " --last 29 --every 5 --trajectory " + q(dir / "moved.tum") + " --out " +
+                          q(dir / "moved.ply") + " --quiet");
+  ASSERT_EQ(mv.exit_code, 0) << mv.err;
+  const auto j = json_of(run_ifs("eval mesh " + q(dir / "moved.ply") + " " + q(dir / "gt.ply") + " --refine --json"));
+  EXPECT_GT(j["chamfer"].get<double>(), 0.01);
+  ASSERT_TRUE(j.contains("refined")) << j.dump();
+  const auto& r = j["refined"];
+  EXPECT_TRUE(r["converged"].get<bool>());
+  EXPECT_TRUE(r["point_to_plane"].get<bool>());
+  EXPECT_NEAR(r["rotation_deg"].get<double>(), 1.5, 0.02);
+  const Eigen::Vector3d t_inv = M.inverse().translation();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r["T_ref_est"][std::size_t(k)].get<double>(), t_inv[k], 0.002) << k;
+  EXPECT_LT(r["chamfer"].get<double>(), 0.01);
+  EXPECT_LT(r["chamfer"].get<double>(), j["chamfer"].get<double>() / 3.0);
+  const auto text = run_ifs("eval mesh " + q(dir / "moved.ply") + " " + q(dir / "gt.ply") + " --refine");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("after rigid ICP refinement"), std::string::npos) << text.out;
+  // Nothing to refine against a hallway's exact surfaces; a model far from the reference is refused.
+  const auto hw = run_ifs("eval mesh " + q(dir / "moved.ply") + " --hallway " + q(dir) + " --refine");
+  EXPECT_EQ(hw.exit_code, 2) << hw.out;
+  const auto far = run_ifs("eval mesh " + q(dir / "moved.ply") + " " + q(dir / "gt.ply") +
+                           " --refine --refine-max-distance 0.0001");
+  EXPECT_NE(far.exit_code, 0);
+}
+
+// The acceptance figure on real data: 7scenes-seq at the defaults, the mesh of the run's
+// keyframes at their estimated poses (SE(3)-aligned by trajectory) against the mesh of the same
+// keyframes at the ground truth, symmetric Chamfer after the rigid refinement <= 2.5 cm
+// (measured 1.80 cm; 3.26 cm as the trajectory alignment leaves it, reported, not asserted).
+TEST(MeshCli, SevenScenesEstimateIsWithinTwoAndAHalfCentimetresOfTheGroundTruthModel) {
+  const fs::path dir = scratch("mesh-cli-7scenes-chamfer");
+  const auto run = run_ifs("run " + kSeq + " --out " + q(dir / "run") + " --quiet", 900);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string traj = q(dir / "run" / "trajectory.tum");
+  const auto gt = run_ifs("mesh " + kSeq + " --trajectory " + kSeq + " --stamps " + traj + " --out " + q(dir / "gt.ply") +
+                          " --quiet");
+  ASSERT_EQ(gt.exit_code, 0) << gt.err;
+  const auto est = run_ifs("mesh " + kSeq + " --trajectory " + traj + " --align-to " + kSeq + " --out " +
+                           q(dir / "est.ply") + " --quiet");
+  ASSERT_EQ(est.exit_code, 0) << est.err;
+  const auto j = json_of(run_ifs("eval mesh " + q(dir / "est.ply") + " " + q(dir / "gt.ply") + " --refine --json"));
+  RecordProperty("chamfer_m", std::to_string(j["chamfer"].get<double>()));
+  RecordProperty("refined_chamfer_m", std::to_string(j["refined"]["chamfer"].get<double>()));
+  EXPECT_TRUE(j["refined"]["converged"].get<bool>());
+  EXPECT_LE(j["refined"]["chamfer"].get<double>(), 0.025);
 }
 
 TEST(MeshCli, HallwayFromGroundTruthIsOnTheTrueSurfaces) {

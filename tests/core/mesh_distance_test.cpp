@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 The ifs authors
 // Nearest-neighbour distances and the symmetric Chamfer distance on exactly known geometry:
-// parallel planes, a subset, brute force on scattered points, the quantile rule.
+// parallel planes, a subset, brute force on scattered points, the quantile rule; the rigid
+// refinement on a room corner moved by a known motion.
 #include <ifs/eval/mesh_distance.hpp>  // first: the header is self-contained
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -110,6 +113,94 @@ TEST(MeshDistance, EmptySetsThrowNamingThem) {
   EXPECT_THROW(chamfer_distance({}, a), InvalidArgument);
   EXPECT_THROW(nearest_distances(a, {}), InvalidArgument);
   EXPECT_TRUE(nearest_distances({}, a).empty());
+}
+
+/// A room's corner: floor z = 0, walls x = 0 and y = 0, 2 m x 2 m each on a 2 cm grid, plus a
+/// box on the floor (so that no motion within a plane slides the set onto itself); `normals`
+/// receives each point's exact surface normal.
+std::vector<Eigen::Vector3d> corner(std::vector<Eigen::Vector3d>* normals = nullptr) {
+  std::vector<Eigen::Vector3d> p, n;
+  auto add = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& nx) { p.push_back(x), n.push_back(nx); };
+  const double h = 0.02;
+  for (int j = 1; j <= 100; ++j)
+    for (int i = 1; i <= 100; ++i) {
+      add({i * h, j * h, 0.0}, Eigen::Vector3d::UnitZ());
+      add({0.0, i * h, j * h}, Eigen::Vector3d::UnitX());
+      add({i * h, 0.0, j * h}, Eigen::Vector3d::UnitY());
+    }
+  for (int j = 1; j <= 15; ++j)
+    for (int i = 1; i <= 15; ++i) {
+      add({0.8 + i * h, 0.6 + j * h, 0.3}, Eigen::Vector3d::UnitZ());   // its top
+      add({0.8 + i * h, 0.6, j * h * 0.9}, -Eigen::Vector3d::UnitY());  // the side facing the y wall
+      add({0.8, 0.6 + i * h, j * h * 0.9}, -Eigen::Vector3d::UnitX());  // the side facing the x wall
+    }
+  if (normals) *normals = n;
+  return p;
+}
+
+/// 1.5 deg about a tilted axis and 2-3 cm: the size of what a trajectory alignment leaves.
+Pose model_offset() {
+  return make_pose(Eigen::Vector3d(0.02, -0.03, 0.015),
+                   Eigen::Quaterniond(Eigen::AngleAxisd(1.5 * 3.14159265358979323846 / 180.0,
+                                                        Eigen::Vector3d(0.3, -0.5, 1.0).normalized())));
+}
+
+TEST(ModelAlignment, PointToPlaneRecoversAKnownRigidOffsetAndTheDistancesVanish) {
+  std::vector<Eigen::Vector3d> normals;
+  const std::vector<Eigen::Vector3d> ref = corner(&normals);
+  const std::vector<Eigen::Vector3d> est = transformed_points(ref, model_offset());
+  EXPECT_GT(chamfer_distance(est, ref).chamfer, 0.01);
+  const ModelAlignment al = refine_model_alignment(est, ref, normals);
+  EXPECT_TRUE(al.converged);
+  EXPECT_TRUE(al.point_to_plane);
+  const PoseDifference d = pose_difference(al.T_b_a, model_offset().inverse());
+  EXPECT_LT(d.translation_m, 1e-6);
+  EXPECT_LT(d.rotation_deg, 1e-4);
+  EXPECT_LT(chamfer_distance(transformed_points(est, al.T_b_a), ref).chamfer, 1e-6);
+  EXPECT_LT(al.pair_rmse_m, 1e-6);
+}
+
+TEST(ModelAlignment, PointToPointRecoversItOnScatteredPoints) {
+  // Points scattered through a box (no surface to slide along): the nearest neighbours become
+  // the true partners and the fit exact.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> ref;
+  for (int i = 0; i < 4000; ++i) ref.emplace_back(u(rng), u(rng), 0.5 * u(rng));
+  const std::vector<Eigen::Vector3d> est = transformed_points(ref, model_offset());
+  const ModelAlignment al = refine_model_alignment(est, ref);
+  EXPECT_TRUE(al.converged);
+  EXPECT_FALSE(al.point_to_plane);
+  const PoseDifference d = pose_difference(al.T_b_a, model_offset().inverse());
+  EXPECT_LT(d.translation_m, 1e-9);
+  EXPECT_LT(d.rotation_deg, 1e-5);
+}
+
+TEST(ModelAlignment, AnAlignedPairStaysPutAndWhatCannotBeAlignedIsRefused) {
+  std::vector<Eigen::Vector3d> normals;
+  const std::vector<Eigen::Vector3d> ref = corner(&normals);
+  const ModelAlignment same = refine_model_alignment(ref, ref, normals);
+  EXPECT_TRUE(same.converged);
+  EXPECT_LT(pose_difference(same.T_b_a, Pose::Identity()).translation_m, 1e-12);
+  // A copy 5 m away has no pair within the 0.10 m bound: no alignment is made up.
+  const std::vector<Eigen::Vector3d> far =
+      transformed_points(ref, make_pose(Eigen::Vector3d(5.0, 0.0, 0.0), Eigen::Quaterniond::Identity()));
+  EXPECT_THROW(refine_model_alignment(far, ref, normals), InvalidArgument);
+  EXPECT_THROW(refine_model_alignment(far, ref), InvalidArgument);
+  EXPECT_THROW(refine_model_alignment({}, ref), InvalidArgument);
+  normals.pop_back();
+  EXPECT_THROW(refine_model_alignment(ref, ref, normals), InvalidArgument);
+}
+
+TEST(ModelAlignment, VertexNormalsAreTheAreaWeightedTriangleNormals) {
+  // A unit square in z = 0 as two triangles, both counter-clockwise seen from +z, and a vertex
+  // no triangle uses.
+  const std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {5, 5, 5}};
+  const std::vector<std::array<std::uint32_t, 3>> t = {{{0, 1, 2}}, {{0, 2, 3}}};
+  const std::vector<Eigen::Vector3d> n = vertex_normals(v, t);
+  for (int i = 0; i < 4; ++i) EXPECT_LT((n[std::size_t(i)] - Eigen::Vector3d::UnitZ()).norm(), 1e-12) << i;
+  EXPECT_TRUE(n[4].isZero(0.0));
+  EXPECT_THROW(vertex_normals(v, {{{0, 1, 9}}}), InvalidArgument);
 }
 
 }  // namespace

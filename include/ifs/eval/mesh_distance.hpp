@@ -15,19 +15,35 @@
 // Percentiles interpolate linearly between order statistics (q (n - 1) in the sorted list), so
 // the median of an even count is the mean of the two middle values. Deterministic: an exact
 // KD-tree search (registration/kdtree.hpp), single-threaded, no sampling.
+//
+// Model alignment. Two models of one scene made from trajectories that were aligned by their
+// camera positions (ATE's SE(3) alignment) still differ by the small rotation that positions
+// along a short path leave undetermined: at 2-3 m from the cameras a tenth of a degree is
+// millimetres, a degree is centimetres. refine_model_alignment removes that rigid offset before
+// the distances are taken (point-to-point ICP of A onto B, as the Tanks and Temples benchmark
+// refines its trajectory-based alignment); what remains is the models' shape error up to a
+// rigid motion. Point-to-plane against B's vertex normals where B is a mesh. Deterministic: a
+// fixed stride subsample of A, exact nearest neighbours.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <ifs/core/error.hpp>
+#include <ifs/core/pose.hpp>
 #include <ifs/registration/kdtree.hpp>
+#include <ifs/registration/rigid.hpp>
 
 namespace ifs {
 
@@ -102,6 +118,149 @@ inline ChamferResult chamfer_distance(const std::vector<Eigen::Vector3d>& a, con
   r.b_to_a = distance_stats(nearest_distances(b, a));
   r.chamfer = 0.5 * (r.a_to_b.mean + r.b_to_a.mean);
   return r;
+}
+
+/// Unit vertex normals of a triangle mesh: each the normalised, area-weighted sum of the normals
+/// of the triangles that use the vertex (zero for a vertex that no triangle uses or whose
+/// triangles cancel). Throws InvalidArgument for a triangle index out of range.
+inline std::vector<Eigen::Vector3d> vertex_normals(const std::vector<Eigen::Vector3d>& vertices,
+                                                   const std::vector<std::array<std::uint32_t, 3>>& triangles) {
+  std::vector<Eigen::Vector3d> n(vertices.size(), Eigen::Vector3d::Zero());
+  for (const auto& t : triangles) {
+    if (t[0] >= vertices.size() || t[1] >= vertices.size() || t[2] >= vertices.size())
+      throw InvalidArgument("vertex_normals: a triangle names a vertex out of range");
+    // The cross product's length is twice the area: the sum is area-weighted.
+    const Eigen::Vector3d c = (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);
+    for (const std::uint32_t i : t) n[i] += c;
+  }
+  for (auto& v : n) {
+    const double len = v.norm();
+    v = len > 0.0 ? Eigen::Vector3d(v / len) : Eigen::Vector3d::Zero();
+  }
+  return n;
+}
+
+/// Settings of refine_model_alignment.
+struct ModelAlignmentSettings {
+  /// Pairs farther apart than this [m] are left out of a fit (parts one model has and the other
+  /// lacks). 0.10: on the 7-Scenes models, a few times the 2-3 cm offset a trajectory alignment
+  /// leaves, and the result moved by under a millimetre between 0.05 and 0.10.
+  double max_pair_distance_m = 0.10;
+  int max_iterations = 100;
+  /// Converged when an iteration moves the transform by less than this [m] (and the rotation by
+  /// less than this in radians).
+  double tolerance = 1e-7;
+  /// A's points used for the fit at most (every k-th in order): six degrees of freedom are
+  /// determined long before a million vertices.
+  std::size_t max_points = 50000;
+};
+
+struct ModelAlignment {
+  Pose T_b_a = Pose::Identity();  ///< applied to A's points, brings them onto B
+  int iterations = 0;
+  bool converged = false;
+  bool point_to_plane = false;    ///< B's normals were used
+  std::size_t pairs = 0;          ///< pairs of the last iteration
+  /// Their RMS distance at the result: point-to-plane where B's normals were used, else
+  /// point-to-point.
+  double pair_rmse_m = 0.0;
+};
+
+/// The rigid motion that best brings point set `a` onto `b` (see the file comment), by ICP from
+/// the identity: point-to-plane when `b_normals` gives one normal per point of b (a mesh's
+/// vertex_normals; pairs with a zero normal are left out), else point-to-point (which on
+/// sampled surfaces converges slowly and may stop a sample spacing short: give normals where
+/// there are any). Throws InvalidArgument for an empty set, normals of the wrong count, invalid
+/// settings, or an iteration with fewer than six pairs within max_pair_distance_m or a fit they
+/// do not determine (the models then do not overlap: no alignment is better than a made-up one).
+inline ModelAlignment refine_model_alignment(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                                             const std::vector<Eigen::Vector3d>& b_normals = {},
+                                             const ModelAlignmentSettings& s = {}) {
+  if (a.empty() || b.empty()) throw InvalidArgument("refine_model_alignment: a point set is empty");
+  if (!b_normals.empty() && b_normals.size() != b.size())
+    throw InvalidArgument("refine_model_alignment: " + std::to_string(b_normals.size()) + " normals for " +
+                          std::to_string(b.size()) + " points");
+  if (!(s.max_pair_distance_m > 0.0) || s.max_iterations < 1 || s.max_points < 6 || !(s.tolerance >= 0.0))
+    throw InvalidArgument("refine_model_alignment: invalid settings");
+  const bool planes = !b_normals.empty();
+  const KdTree3 tree(b);
+  const std::size_t stride = (a.size() + s.max_points - 1) / s.max_points;
+  std::vector<Eigen::Vector3d> src;
+  src.reserve(a.size() / stride + 1);
+  for (std::size_t i = 0; i < a.size(); i += stride) src.push_back(a[i]);
+  const double max_d2 = s.max_pair_distance_m * s.max_pair_distance_m;
+  auto refuse = [&](std::size_t pairs) {
+    return InvalidArgument("refine_model_alignment: the models do not overlap enough (" + std::to_string(pairs) +
+                           " pairs within " + std::to_string(s.max_pair_distance_m) + " m)");
+  };
+  ModelAlignment out;
+  out.point_to_plane = planes;
+  Correspondences c;
+  double sum2 = 0.0;
+  for (int it = 0; it < s.max_iterations; ++it) {
+    c.origin.clear();
+    c.candidate.clear();
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    sum2 = 0.0;
+    for (const auto& p : src) {
+      const Eigen::Vector3d q = out.T_b_a * p;
+      double d2 = 0.0;
+      const int j = tree.nearest(q, max_d2, d2);
+      if (j < 0) continue;
+      const auto k = std::size_t(j);
+      if (planes) {
+        const Eigen::Vector3d& n = b_normals[k];
+        if (n.isZero(0.0)) continue;
+        // r = n . (q - b_k); dr/d(omega, t) = (q x n, n) for q -> q + omega x q + t.
+        const double r = n.dot(q - b[k]);
+        Eigen::Matrix<double, 6, 1> J;
+        J << q.cross(n), n;
+        H.noalias() += J * J.transpose();
+        g.noalias() += J * r;
+        sum2 += r * r;
+      } else {
+        sum2 += d2;
+      }
+      c.origin.push_back(b[k]);
+      c.candidate.push_back(p);
+    }
+    if (c.size() < 6) throw refuse(c.size());
+    Pose next;
+    if (planes) {
+      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(H);
+      const Eigen::Matrix<double, 6, 1> x = ldlt.solve(-g);
+      if (ldlt.info() != Eigen::Success || !x.allFinite() || !(H.diagonal().minCoeff() > 0.0)) throw refuse(c.size());
+      const Eigen::Vector3d w = x.head<3>();
+      const double angle = w.norm();
+      Pose step = Pose::Identity();
+      if (angle > 0.0) step.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+      step.translation() = x.tail<3>();
+      next = step * out.T_b_a;
+    } else {
+      const std::optional<Pose> T = fit_rigid(c);
+      if (!T) throw refuse(c.size());
+      next = *T;
+    }
+    const PoseDifference moved = pose_difference(out.T_b_a, next);
+    out.T_b_a = next;
+    out.iterations = it + 1;
+    if (moved.translation_m < s.tolerance && moved.rotation_deg * 3.14159265358979323846 / 180.0 < s.tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.pairs = c.size();
+  out.pair_rmse_m = std::sqrt(sum2 / double(c.size()));
+  return out;
+}
+
+/// `points` moved by T.
+inline std::vector<Eigen::Vector3d> transformed_points(const std::vector<Eigen::Vector3d>& points, const Pose& T) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back(T * p);
+  return out;
 }
 
 }  // namespace ifs
