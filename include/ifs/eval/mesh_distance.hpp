@@ -143,8 +143,9 @@ inline std::vector<Eigen::Vector3d> vertex_normals(const std::vector<Eigen::Vect
 /// Settings of refine_model_alignment.
 struct ModelAlignmentSettings {
   /// Pairs farther apart than this [m] are left out of a fit (parts one model has and the other
-  /// lacks). 0.10: on the 7-Scenes models, a few times the 2-3 cm offset a trajectory alignment
-  /// leaves, and the result moved by under a millimetre between 0.05 and 0.10.
+  /// lacks). 0.10, a few times the 2-3 cm offset a trajectory alignment leaves: on the 7-Scenes
+  /// models 0.02-0.20 gave a Chamfer distance of 1.76-1.83 cm, but below 0.10 the pairs kept
+  /// changing and the iterations ran out before convergence (13 iterations at 0.10 and 0.20).
   double max_pair_distance_m = 0.10;
   int max_iterations = 100;
   /// Converged when an iteration moves the transform by less than this [m] (and the rotation by
