@@ -600,8 +600,9 @@ void add_eval_command(CLI::App& app) {
       ->required();
   c->add_option("REF", mesh->ref, "Reference mesh (binary PLY) in the same frame (see ifs mesh --align-to)");
   c->add_flag("--refine", mesh->refine,
-              "Also the distances after a rigid ICP refinement of EST onto REF (point-to-point, from the given "
-              "alignment: what a trajectory alignment leaves of the models' rigid offset; JSON key `refined`)");
+              "Also the distances after a rigid ICP refinement of EST onto REF (point-to-plane against REF's vertex "
+              "normals, point-to-point for a REF without faces; from the given alignment: what a trajectory alignment "
+              "leaves of the models' rigid offset; JSON key `refined`)");
   c->add_option("--refine-max-distance", mesh->refine_max_pair_m, "Pairs farther apart are left out of the refinement [m]")
       ->capture_default_str()
       ->check(in_range(1e-4, 10.0));

@@ -20,10 +20,10 @@
 // camera positions (ATE's SE(3) alignment) still differ by the small rotation that positions
 // along a short path leave undetermined: at 2-3 m from the cameras a tenth of a degree is
 // millimetres, a degree is centimetres. refine_model_alignment removes that rigid offset before
-// the distances are taken (point-to-point ICP of A onto B, as the Tanks and Temples benchmark
-// refines its trajectory-based alignment); what remains is the models' shape error up to a
-// rigid motion. Point-to-plane against B's vertex normals where B is a mesh. Deterministic: a
-// fixed stride subsample of A, exact nearest neighbours.
+// the distances are taken (ICP of A onto B, as the Tanks and Temples benchmark refines its
+// trajectory-based alignment: point-to-plane against B's vertex normals where B is a mesh,
+// point-to-point otherwise); what remains is the models' shape error up to a rigid motion.
+// Deterministic: a fixed stride subsample of A, exact nearest neighbours.
 #pragma once
 
 #include <algorithm>
@@ -36,12 +36,11 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/pose.hpp>
+#include <ifs/registration/icp_solver.hpp>
 #include <ifs/registration/kdtree.hpp>
 #include <ifs/registration/rigid.hpp>
 
@@ -162,8 +161,8 @@ struct ModelAlignment {
   bool converged = false;
   bool point_to_plane = false;    ///< B's normals were used
   std::size_t pairs = 0;          ///< pairs of the last iteration
-  /// Their RMS distance at the result: point-to-plane where B's normals were used, else
-  /// point-to-point.
+  /// Their RMS distance, at the transform they were found with (the last iteration's start):
+  /// point-to-plane where B's normals were used, else point-to-point.
   double pair_rmse_m = 0.0;
 };
 
@@ -229,15 +228,10 @@ inline ModelAlignment refine_model_alignment(const std::vector<Eigen::Vector3d>&
     if (c.size() < 6) throw refuse(c.size());
     Pose next;
     if (planes) {
-      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(H);
-      const Eigen::Matrix<double, 6, 1> x = ldlt.solve(-g);
-      if (ldlt.info() != Eigen::Success || !x.allFinite() || !(H.diagonal().minCoeff() > 0.0)) throw refuse(c.size());
-      const Eigen::Vector3d w = x.head<3>();
-      const double angle = w.norm();
-      Pose step = Pose::Identity();
-      if (angle > 0.0) step.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-      step.translation() = x.tail<3>();
-      next = step * out.T_b_a;
+      // The dense estimators' Gauss-Newton step (registration/icp_solver.hpp).
+      const std::optional<Eigen::Matrix<double, 6, 1>> x = detail::solve_normal_equations(H, g);
+      if (!x) throw refuse(c.size());
+      next = detail::apply_twist(*x, out.T_b_a);
     } else {
       const std::optional<Pose> T = fit_rigid(c);
       if (!T) throw refuse(c.size());
@@ -246,7 +240,7 @@ inline ModelAlignment refine_model_alignment(const std::vector<Eigen::Vector3d>&
     const PoseDifference moved = pose_difference(out.T_b_a, next);
     out.T_b_a = next;
     out.iterations = it + 1;
-    if (moved.translation_m < s.tolerance && moved.rotation_deg * 3.14159265358979323846 / 180.0 < s.tolerance) {
+    if (moved.translation_m < s.tolerance && moved.rotation_deg / detail::kDegPerRad < s.tolerance) {
       out.converged = true;
       break;
     }
