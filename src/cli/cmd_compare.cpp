@@ -30,6 +30,7 @@
 #include <ifs/eval/coverage.hpp>
 #include <ifs/eval/metrics.hpp>
 #include <ifs/eval/waypoints.hpp>
+#include <ifs/io/atomic_write.hpp>
 #include <ifs/io/marks.hpp>
 #include <ifs/io/run_record.hpp>
 
@@ -567,10 +568,7 @@ void write_report(const CompareArgs& a, const std::vector<RunRow>& rows,
     model_sections(h, models, rows, in, gt ? &*gt : nullptr, a.models);
   }
   h << model_images_script() << "</body></html>\n";
-  std::ofstream out(path);
-  out << h.str();
-  out.flush();
-  if (!out) throw OutputError(path.string(), "write failed");
+  write_file(path, [&](std::ostream& out) { out << h.str(); });
 }
 
 // The frames the run read (its frames.csv): frame index -> timestamp; the coverages are shares
@@ -809,11 +807,10 @@ void run_compare(const CompareArgs& a) {
 
   // Tables: CSV, JSON, Markdown.
   json all = json::array();
-  std::ofstream csv(dir / "results.csv");
+  std::ostringstream csv, md;
   csv << "input,method,status,ate_rmse_m,rpe_m_per_s,rpe_deg_per_s,coverage,consistent_coverage,frames,keyframes,segments,breaks,"
          "longest_segment_fraction,wall_s,cpu_s,cpu_load_pct,peak_rss_mb,decode_s,features_s,matching_s,ransac_s,"
          "selection_s,odometry_ate_rmse_m,loop_candidates,loops_accepted,loops_removed,joins,pieces,error\n";
-  std::ofstream md(dir / "results.md");
   md << "| input | method | ATE RMSE [m] | odometry ATE [m] | RPE [m/s] | coverage | consistent | frames | keyframes | "
         "segments | pieces | loops kept / candidates | joins | longest segment | wall [s] | CPU [s] | CPU load | "
         "peak RSS [MB] | status |\n"
@@ -883,15 +880,9 @@ void run_compare(const CompareArgs& a) {
   if (a.jobs > 1)
     md << "\nThe runs ran " << a.jobs << " at a time (-j " << a.jobs
        << "), each in its own process: their wall times share the cores, so compare their CPU times.\n";
-  {
-    std::ofstream js(dir / "results.json");
-    js << all.dump(2) << '\n';
-    js.flush();
-    if (!js) throw OutputError((dir / "results.json").string(), "write failed");
-  }
-  for (auto* s : {&csv, &md}) s->flush();
-  if (!csv) throw OutputError((dir / "results.csv").string(), "write failed");
-  if (!md) throw OutputError((dir / "results.md").string(), "write failed");
+  write_file(dir / "results.json", [&](std::ostream& out) { out << all.dump(2) << '\n'; });
+  write_file(dir / "results.csv", [&](std::ostream& out) { out << csv.str(); });
+  write_file(dir / "results.md", [&](std::ostream& out) { out << md.str(); });
   std::string paper_html = table_one_html(table_rows, fig8);
   if (sweep) paper_html += sweep_section(*sweep, rows, a.inputs);
   write_report(a, rows, gts, paper_html, dir / "report.html");

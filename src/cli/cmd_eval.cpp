@@ -182,8 +182,7 @@ Figure eval_figure(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eig
 }
 
 void write_svg(const std::string& path, const Figure& f) {
-  std::ofstream out(path);
-  if (!out) throw OutputError(path, "cannot open for writing");
+  write_file(path, [&](std::ostream& out) {
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.width << "\" height=\"" << f.height
       << "\" viewBox=\"0 0 " << f.width << ' ' << f.height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
@@ -198,8 +197,7 @@ void write_svg(const std::string& path, const Figure& f) {
     out << "<text x=\"" << t.x << "\" y=\"" << t.y << "\" font-family=\"sans-serif\" font-size=\"" << t.size << "\">"
         << html_escape(t.s) << "</text>\n";
   out << "</svg>\n";
-  out.flush();
-  if (!out) throw OutputError(path, "write failed");
+  });
 }
 
 void write_png(const std::string& path, const Figure& f) {
@@ -526,11 +524,7 @@ void run_mesh_eval(const MeshEvalArgs& a) {
     std::cout << j.dump(2) << '\n';
     return;
   }
-  std::ofstream out(a.json);
-  if (!out) throw OutputError(a.json, "cannot open for writing");
-  out << j.dump(2) << '\n';
-  out.flush();
-  if (!out) throw OutputError(a.json, "write failed");
+  write_file(a.json, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 
 void add_common(CLI::App& cmd, CommonArgs& a, const std::string& first, const std::string& first_help,

@@ -28,6 +28,7 @@
 #include <ifs/core/threads.hpp>
 #include <ifs/opencv/image_codec.hpp>
 #include <ifs/sim/hallway.hpp>
+#include <ifs/io/atomic_write.hpp>
 #include <ifs/io/marks.hpp>
 #include <ifs/io/tum_io.hpp>
 
@@ -87,20 +88,12 @@ std::string stamp(double t) {
 }
 
 void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  if (!out) throw OutputError(p.string(), "cannot open for writing");
-  out << text;
-  out.flush();
-  if (!out) throw OutputError(p.string(), "write failed");
+  write_file(p, [&](std::ostream& out) { out << text; });
 }
 
 void write_png(const fs::path& p, const cv::Mat& m) {
   const std::vector<unsigned char> buf = encode_png(m, 1);
-  std::ofstream out(p, std::ios::binary);
-  if (!out) throw OutputError(p.string(), "cannot open for writing");
-  out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size()));
-  out.flush();
-  if (!out) throw OutputError(p.string(), "write failed");
+  write_file(p, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size())); });
 }
 
 nlohmann::json describe(const hallway::HallwayTrial& t, std::size_t frames, const std::string& variant) {
