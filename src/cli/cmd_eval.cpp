@@ -183,20 +183,20 @@ Figure eval_figure(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eig
 
 void write_svg(const std::string& path, const Figure& f) {
   write_file(path, [&](std::ostream& out) {
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.width << "\" height=\"" << f.height
-      << "\" viewBox=\"0 0 " << f.width << ' ' << f.height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  out << "<rect x=\"" << f.box[0] << "\" y=\"" << f.box[1] << "\" width=\"" << f.box[2] << "\" height=\"" << f.box[3]
-      << "\" fill=\"none\" stroke=\"gray\"/>\n";
-  for (const auto& l : f.lines) {
-    out << "<polyline fill=\"none\" stroke=\"" << l.svg_color << "\" stroke-width=\"" << l.width << "\" points=\"";
-    for (const auto& [x, y] : l.pts) out << x << ',' << y << ' ';
-    out << "\"/>\n";
-  }
-  for (const auto& t : f.texts)
-    out << "<text x=\"" << t.x << "\" y=\"" << t.y << "\" font-family=\"sans-serif\" font-size=\"" << t.size << "\">"
-        << html_escape(t.s) << "</text>\n";
-  out << "</svg>\n";
+    out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+        << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.width << "\" height=\"" << f.height
+        << "\" viewBox=\"0 0 " << f.width << ' ' << f.height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    out << "<rect x=\"" << f.box[0] << "\" y=\"" << f.box[1] << "\" width=\"" << f.box[2] << "\" height=\"" << f.box[3]
+        << "\" fill=\"none\" stroke=\"gray\"/>\n";
+    for (const auto& l : f.lines) {
+      out << "<polyline fill=\"none\" stroke=\"" << l.svg_color << "\" stroke-width=\"" << l.width << "\" points=\"";
+      for (const auto& [x, y] : l.pts) out << x << ',' << y << ' ';
+      out << "\"/>\n";
+    }
+    for (const auto& t : f.texts)
+      out << "<text x=\"" << t.x << "\" y=\"" << t.y << "\" font-family=\"sans-serif\" font-size=\"" << t.size << "\">"
+          << html_escape(t.s) << "</text>\n";
+    out << "</svg>\n";
   });
 }
 
