@@ -329,6 +329,16 @@ void add_run(CLI::App& app, bool dry) {
                   "are invalid (a half-turn flip between frames a few apart; 0: off)")
       ->capture_default_str()
       ->check(non_negative(1e6));
+  cmd->add_option("--motion-gate", a->config.motion_gate_m,
+                  "Feature registrations that place the camera further than this [m] plus --motion-gate-fraction "
+                  "times the predicted travel from where the track's velocity (its keyframes over the last half "
+                  "second) puts it are invalid (repetitive texture matched one period off; 0: off)")
+      ->capture_default_str()
+      ->check(non_negative(100.0));
+  cmd->add_option("--motion-gate-fraction", a->config.motion_gate_fraction,
+                  "The motion gate's allowance per metre of predicted travel")
+      ->capture_default_str()
+      ->check(non_negative(10.0));
   // The mapping back-end.
   BackendSettings& be = a->config.backend;
   cmd->add_flag_callback("--no-backend", [a] {

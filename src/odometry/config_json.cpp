@@ -36,6 +36,8 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"max_sigma_m", c.max_sigma_m},
                             {"ransac_prerejection", c.ransac_prerejection},
                             {"max_rotation_rate_dps", c.max_rotation_rate_dps},
+                            {"motion_gate_m", c.motion_gate_m},
+                            {"motion_gate_fraction", c.motion_gate_fraction},
                             {"selector_stride", c.selector_stride},
                             {"verify", c.verify.enabled},
                             {"verify_translation_m", c.verify.translation_m},

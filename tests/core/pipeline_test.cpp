@@ -344,14 +344,22 @@ struct FlipsOneStep {
   }
 };
 
-StepOutput run_flipping(const SyntheticWorld& w, double max_rotation_rate_dps) {
-  Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BruteForceMatcher, ConsecutiveSelector, FlipsOneStep> p;
+// Every frame of `w` through the consecutive selector with `Estimator`, under `settings`.
+template <class Estimator>
+StepOutput run_consecutive(const SyntheticWorld& w, const PipelineSettings& settings) {
+  Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BruteForceMatcher, ConsecutiveSelector, Estimator> p;
   p.store.extractor.world = &w;
-  p.settings.max_rotation_rate_dps = max_rotation_rate_dps;
+  p.settings = settings;
   StepOutput all;
   for (std::size_t k = 0; k < w.truth.size(); ++k) all.append(p.push(bare_frame(k, w.truth[k].timestamp_s)));
   all.append(p.finish());
   return all;
+}
+
+StepOutput run_flipping(const SyntheticWorld& w, double max_rotation_rate_dps) {
+  PipelineSettings s;
+  s.max_rotation_rate_dps = max_rotation_rate_dps;
+  return run_consecutive<FlipsOneStep>(w, s);
 }
 
 TEST(Pipeline, AHalfTurnBetweenNeighbouringFramesIsNotARegistration) {
@@ -378,6 +386,49 @@ TEST(Pipeline, AHalfTurnBetweenNeighbouringFramesIsNotARegistration) {
   for (const auto& k : flipped.keyframes)
     if (k.frame.index == 12) off = pose_difference(truth[12].T_world_camera, k.T_world_camera).rotation_deg > 179.0;
   EXPECT_TRUE(off);
+}
+
+// RANSAC, except that frame 21 registered to frame 20 comes out 1.5 m off along x with all its
+// inliers (repetitive texture matched one period off: a consistent but wrong motion).
+struct OnePeriodOff {
+  RansacSvdEstimator inner;
+  RigidResult estimate(const Correspondences& c, const FrameFeatures& origin, const FrameFeatures& candidate) const {
+    RigidResult r = inner.estimate(c);
+    if (origin.frame_index == 20 && candidate.frame_index == 21) r.T_origin_candidate.translation().x() += 1.5;
+    return r;
+  }
+};
+
+StepOutput run_one_period_off(const SyntheticWorld& w, double motion_gate_m) {
+  PipelineSettings s;
+  s.motion_gate_m = motion_gate_m;
+  return run_consecutive<OnePeriodOff>(w, s);
+}
+
+TEST(Pipeline, ARegistrationFarFromTheTracksVelocityIsNotTaken) {
+  const SyntheticWorld w(40, 0);
+  const Trajectory truth = truth_from_first(w);
+  // At the default gate (0.5 m + half the predicted travel of a few centimetres) the wrong
+  // 20 -> 21 is invalid; the backtrack registers 21 to 19 and the trajectory stays exact.
+  const StepOutput o = run_one_period_off(w, PipelineSettings{}.motion_gate_m);
+  EXPECT_TRUE(o.breaks.empty());
+  bool seen = false;
+  for (const auto& k : o.keyframes) {
+    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
+        << "keyframe " << k.frame.index;
+    if (k.frame.index == 21) {
+      seen = true;
+      EXPECT_EQ(k.reference_frame_index, std::optional<std::size_t>(19));
+    }
+  }
+  EXPECT_TRUE(seen);
+  // Without the gate the wrong motion is taken: keyframe 21 is 1.5 m off.
+  const StepOutput off = run_one_period_off(w, 0.0);
+  bool wrong = false;
+  for (const auto& k : off.keyframes)
+    if (k.frame.index == 21)
+      wrong = std::abs((truth[21].T_world_camera.translation() - k.T_world_camera.translation()).norm() - 1.5) < 0.01;
+  EXPECT_TRUE(wrong);
 }
 
 TEST(Pipeline, IsDeterministic) {

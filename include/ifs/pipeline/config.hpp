@@ -87,6 +87,11 @@ struct PipelineConfig {
   /// Registrations turning faster than this [deg/s] are invalid
   /// (PipelineSettings::max_rotation_rate_dps; 0: off).
   double max_rotation_rate_dps = PipelineSettings{}.max_rotation_rate_dps;
+  /// Feature registrations placing the camera further than motion_gate_m + motion_gate_fraction
+  /// x the predicted travel from the track's velocity are invalid
+  /// (PipelineSettings::motion_gate_m; 0: off).
+  double motion_gate_m = PipelineSettings{}.motion_gate_m;
+  double motion_gate_fraction = PipelineSettings{}.motion_gate_fraction;
   /// The mapping back-end (mapping/keyframe_graph.hpp): local edges, loop closure, re-joining
   /// of broken segments and pose-graph optimisation. `backend.loops`, `backend.rejoin` and
   /// `backend.optimize` false together: odometry alone.
@@ -126,6 +131,8 @@ struct PipelineConfig {
     ps.guided = guided;
     ps.dense_fallback = dense_fallback;
     ps.max_rotation_rate_dps = max_rotation_rate_dps;
+    ps.motion_gate_m = motion_gate_m;
+    ps.motion_gate_fraction = motion_gate_fraction;
     return ps;
   }
   /// RANSAC's settings.
@@ -185,6 +192,7 @@ inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
     c.max_sigma_m = 0.0;
     c.ransac_prerejection = false;
     c.max_rotation_rate_dps = 0.0;
+    c.motion_gate_m = 0.0;
     c.backend.loops = c.backend.rejoin = c.backend.optimize = false;
     c.backend.local_edges = 0;
     return c;

@@ -206,15 +206,16 @@ class Pipeline {
     }
     return Window(
         ref.frame_index, std::move(frames),
-        [this, features = ref.features](std::size_t pos) { return register_position(*features, pos); },
+        [this, features = ref.features, pose = ref.pose](std::size_t pos) { return register_position(*features, pose, pos); },
         [this](std::size_t a, std::size_t b) { return register_pair(a, b); });
   }
   Window make_window(std::size_t n) { return make_window(n, reference_of(*origin_)); }
 
-  Evaluation register_position(const Features& ref, std::size_t pos) {
+  Evaluation register_position(const Features& ref, const Pose& ref_pose, std::size_t pos) {
     Entry& cand = buffer_[pos];
     const Pose predicted = predict(ref.frame_index, cand.frame.index);
     cand.last_result = register_timed(ref, *cand.features, &times_, &predicted);
+    check_motion(cand.last_result, ref.frame_index, ref_pose, cand.frame.index);
     cand.last_eval = Evaluation{cand.last_result.valid, cand.last_result.inliers, cand.last_result.T_origin_candidate};
     cand.last_reference = ref.frame_index;
     if (cand.last_result.valid) anchors_.emplace_back(cand.frame.index, cand.last_result.T_origin_candidate);
@@ -342,6 +343,34 @@ class Pipeline {
     }
   }
 
+  // The track's velocity [m per frame, world]: the displacement of the last keyframe from the
+  // earliest of the segment's keyframes at most motion_gate_horizon frames before it (at least
+  // a third of that span); nullopt where the segment has no such keyframe yet.
+  std::optional<Eigen::Vector3d> track_velocity() const {
+    if (track_.size() < 2) return std::nullopt;
+    const auto& [last, p_last] = track_.back();
+    for (const auto& [i, p] : track_) {
+      if (last - i > settings.motion_gate_horizon) continue;
+      if (3 * (last - i) < settings.motion_gate_horizon || last == i) return std::nullopt;
+      return Eigen::Vector3d((p_last - p) / double(last - i));
+    }
+    return std::nullopt;
+  }
+
+  // PipelineSettings::motion_gate_m: a valid result placing the candidate far from where the
+  // track's velocity predicts it becomes invalid.
+  void check_motion(RigidResult& r, std::size_t ref_index, const Pose& ref_pose, std::size_t index) const {
+    if (!r.valid || !(settings.motion_gate_m > 0.0) || index <= ref_index) return;
+    const std::optional<Eigen::Vector3d> v = track_velocity();
+    if (!v) return;
+    const Eigen::Vector3d predicted = *v * double(index - ref_index);
+    const Eigen::Vector3d moved = ref_pose.linear() * r.T_origin_candidate.translation();
+    if ((moved - predicted).norm() > settings.motion_gate_m + settings.motion_gate_fraction * predicted.norm()) {
+      r.valid = false;
+      r.failure = "far from the track's velocity";
+    }
+  }
+
   // Lets the selector decide on window `w` and records the decision.
   Selection decide(Window& w, StepOutput& out, bool backtrack) {
     const double reg_before = times_.matching_s + times_.ransac_s;
@@ -382,6 +411,9 @@ class Pipeline {
         times_.refinement.add(refine_s);
     }
     chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
+    if (track_.empty()) track_.emplace_back(ref.frame_index, ref.pose.translation());
+    track_.emplace_back(chosen.frame.index, chosen.pose.translation());
+    while (track_.size() > 2 && track_.back().first - track_[1].first >= settings.motion_gate_horizon) track_.pop_front();
     if (chosen.frame.index > ref.frame_index)
       velocity_ = scale_motion(chosen.last_result.T_origin_candidate, 1.0 / double(chosen.frame.index - ref.frame_index));
     // After a backtrack the reference stays the keyframe before the next origin: the dead end
@@ -533,6 +565,7 @@ class Pipeline {
     origin_->pose = last_pose_;
     origin_->last_result = RigidResult{};
     velocity_.reset();  // a segment starts with no motion known
+    track_.clear();
     pending_start_ = true;  // a keyframe once it registers to a frame of its window
     for (auto& e : buffer_) e.last_eval.reset();
   }
@@ -585,6 +618,7 @@ class Pipeline {
   std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
   std::optional<Pose> velocity_;  ///< motion per frame of the last keyframe step
+  std::deque<std::pair<std::size_t, Eigen::Vector3d>> track_;  ///< the segment's recent keyframes: index, position
   std::map<std::pair<std::size_t, std::size_t>, Prefetched> prefetched_;  ///< (reference, frame) -> its registration
   std::vector<std::pair<std::size_t, Pose>> anchors_;  ///< the current window's registered frames: index, T_ref_frame
   int segment_ = 0;

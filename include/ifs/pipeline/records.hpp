@@ -51,6 +51,20 @@ struct PipelineSettings {
   /// half-turn flips that symmetric structure gives between frames a few apart. Needs the
   /// frames' timestamps: pairs with no time between them are not checked.
   double max_rotation_rate_dps = 600.0;
+  /// Motion gate: a window frame's feature registration to its reference keyframe is invalid
+  /// ("far from the track's velocity") when the camera position it gives is further than
+  /// `motion_gate_m` + `motion_gate_fraction` x the predicted travel from where the track's
+  /// velocity over the last `motion_gate_horizon` frames of keyframes puts it; 0: off. On
+  /// repetitive texture a few inliers can agree on a motion one texture period off (a corridor's
+  /// ceiling lights, doors), and when that frame is the window's best-supported one no witness
+  /// is asked. A sensor carried at walking or running pace does not change its velocity by
+  /// metres per second within a window (0.5 m + half the travel: set from that bound, not tuned;
+  /// see README for its figures). Not applied where no velocity is known (a segment's first
+  /// keyframes), to the selector's checks between window frames, nor to the dense fallback
+  /// (which starts from the prediction).
+  double motion_gate_m = 0.5;
+  double motion_gate_fraction = 0.5;
+  std::size_t motion_gate_horizon = 15;
 };
 
 /// A keyframe: a frame selected as origin, with its pose.
