@@ -5,12 +5,9 @@
 #   scripts/hallway_set.sh SPLIT OUT [--threads N] [--ifs PATH] [--list]
 #
 # The splits are the lines of scripts/hallway_splits.txt (split trial variant seed length_m), so
-# that every script reads the same list:
-#   tune     default variant, seeds 1 and 2: slow1, medium1, fast1, fast2, 44 m (8 trials)
-#   confirm  12 trials of 44 m, seeds 11-13 over the plain, dim, sparse and noisy variants:
-#              plain  fast1 s11, medium2 s12, slow1 s13     dim    medium1 s11, fast2 s12, fast1 s13
-#              sparse slow2 s11, fast1 s12, medium2 s13     noisy  fast2 s11, medium1 s12, fast1 s13
-#            (~22 min on 2 cores; tune ~16 min)
+# that every script reads the same list (the file says what each split is and when it was
+# added): tune (the trials defaults may be chosen on), and the held-out confirm, holdout,
+# holdout2 and holdout3. A 44 m trial renders in 30-60 s on 2 cores.
 # THE CONFIRMATION TRIALS MUST NEVER BE USED FOR TUNING: choose parameters and defaults on `tune`
 # only, then run `confirm` once to check that they carry over to hallways they were not chosen on.
 #
