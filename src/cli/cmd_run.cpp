@@ -291,6 +291,11 @@ void add_run(CLI::App& app, bool dry) {
                   "(kept from the features or the prediction)")
       ->capture_default_str()
       ->check(positive());
+  cmd->add_option("--max-unobserved-dof", a->config.max_unobserved_dof,
+                  "auto: point-to-plane ICP with up to this many unobserved directions is not a failure (they "
+                  "keep the features' or the prediction's motion; 0: any is a failure)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 5));
   cmd->add_option("--correspondence", a->config.correspondence,
                  "descriptors (feature matching) | klt (Shi-Tomasi corners tracked by pyramidal KLT)")
       ->capture_default_str();

@@ -63,6 +63,7 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"dense", c.dense},
                             {"dense_points", c.dense_points},
                             {"degenerate_eigenvalue", c.degenerate_eigenvalue},
+                            {"max_unobserved_dof", c.max_unobserved_dof},
                             {"refine_below_inliers", c.refine_below_inliers},
                             {"guided", c.guided.enabled},
                             {"guided_trigger_inliers", c.guided.trigger_inliers},

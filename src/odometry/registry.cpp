@@ -43,13 +43,13 @@ EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
 }
 
 // `auto`: RANSAC on features for every window registration, the chosen step refined by
-// point-to-plane ICP, dense alone from the motion prediction where features fail; up to two
-// directions the geometry leaves unobserved (a corridor's axis) keep the features' or the
-// prediction's motion.
+// point-to-plane ICP, dense alone from the motion prediction where features fail; up to
+// PipelineConfig::max_unobserved_dof directions the geometry leaves unobserved (a corridor's
+// axis) keep the features' or the prediction's motion.
 EstimatorParts auto_parts(const PipelineConfig& c) {
   IcpPointToPlane d;
   d.settings.cloud.max_points = c.dense_points;
-  d.settings.max_degenerate_dof = 2;
+  d.settings.max_degenerate_dof = c.max_unobserved_dof;
   d.settings.min_constraint_eigenvalue = c.degenerate_eigenvalue;
   d.settings.depth_weighted = c.depth_weighted;
   DenseEstimator<IcpPointToPlane> e(d, RansacSvdEstimator(c.ransac_settings()), DenseMode::kFeaturesFirst);

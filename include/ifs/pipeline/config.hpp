@@ -66,6 +66,11 @@ struct PipelineConfig {
   /// plain corridor's axis an eigenvalue of 0.005-0.02, and point-to-plane ICP then slid a
   /// 2 m step to zero along it (tune hallways; see README).
   double degenerate_eigenvalue = 0.02;
+  /// `auto`: up to this many unobserved directions are not a failure of point-to-plane ICP; they
+  /// keep the features' or the prediction's motion. 3, not 2: with doubled depth noise (the
+  /// hallway's noisy variant) the dense fallback found three directions unobserved on every
+  /// frame of a window and broke tracking; chosen on the tune hallways (2 and 3 tried), see README.
+  int max_unobserved_dof = 3;
   /// `auto`: keyframe steps with fewer RANSAC inliers than this are refined by ICP (0: none).
   int refine_below_inliers = RefineGate{}.refine_below_inliers;
   GuidedSettings guided;                               ///< motion-aware matching
