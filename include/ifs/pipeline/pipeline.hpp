@@ -344,17 +344,13 @@ class Pipeline {
   }
 
   // The track's velocity [m per frame, world]: the displacement of the last keyframe from the
-  // earliest of the segment's keyframes at most motion_gate_horizon frames before it (at least
-  // a third of that span); nullopt where the segment has no such keyframe yet.
+  // earliest kept (at most motion_gate_horizon frames before it), when they span at least a
+  // third of the horizon; nullopt before that.
   std::optional<Eigen::Vector3d> track_velocity() const {
     if (track_.size() < 2) return std::nullopt;
-    const auto& [last, p_last] = track_.back();
-    for (const auto& [i, p] : track_) {
-      if (last - i > settings.motion_gate_horizon) continue;
-      if (3 * (last - i) < settings.motion_gate_horizon || last == i) return std::nullopt;
-      return Eigen::Vector3d((p_last - p) / double(last - i));
-    }
-    return std::nullopt;
+    const std::size_t span = track_.back().first - track_.front().first;
+    if (3 * span < settings.motion_gate_horizon) return std::nullopt;
+    return Eigen::Vector3d((track_.back().second - track_.front().second) / double(span));
   }
 
   // PipelineSettings::motion_gate_m: a valid result placing the candidate far from where the
@@ -413,7 +409,7 @@ class Pipeline {
     chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
     if (track_.empty()) track_.emplace_back(ref.frame_index, ref.pose.translation());
     track_.emplace_back(chosen.frame.index, chosen.pose.translation());
-    while (track_.size() > 2 && track_.back().first - track_[1].first >= settings.motion_gate_horizon) track_.pop_front();
+    while (track_.size() > 1 && track_.back().first - track_.front().first > settings.motion_gate_horizon) track_.pop_front();
     if (chosen.frame.index > ref.frame_index)
       velocity_ = scale_motion(chosen.last_result.T_origin_candidate, 1.0 / double(chosen.frame.index - ref.frame_index));
     // After a backtrack the reference stays the keyframe before the next origin: the dead end
@@ -618,7 +614,7 @@ class Pipeline {
   std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
   std::optional<Pose> velocity_;  ///< motion per frame of the last keyframe step
-  std::deque<std::pair<std::size_t, Eigen::Vector3d>> track_;  ///< the segment's recent keyframes: index, position
+  std::deque<std::pair<std::size_t, Eigen::Vector3d>> track_;  ///< the segment's keyframes of the last motion_gate_horizon frames: index, position
   std::map<std::pair<std::size_t, std::size_t>, Prefetched> prefetched_;  ///< (reference, frame) -> its registration
   std::vector<std::pair<std::size_t, Pose>> anchors_;  ///< the current window's registered frames: index, T_ref_frame
   int segment_ = 0;
