@@ -344,11 +344,12 @@ struct FlipsOneStep {
   }
 };
 
-// Every frame of `w` through the consecutive selector with `Estimator`, under `settings`.
-template <class Estimator>
-StepOutput run_consecutive(const SyntheticWorld& w, const PipelineSettings& settings) {
-  Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BruteForceMatcher, ConsecutiveSelector, Estimator> p;
+// Every frame of `w` through `selector` with `Estimator`, under `settings`.
+template <class Estimator, class Selector = ConsecutiveSelector>
+StepOutput run_consecutive(const SyntheticWorld& w, const PipelineSettings& settings, Selector selector = {}) {
+  Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BruteForceMatcher, Selector, Estimator> p;
   p.store.extractor.world = &w;
+  p.selector = std::move(selector);
   p.settings = settings;
   StepOutput all;
   for (std::size_t k = 0; k < w.truth.size(); ++k) all.append(p.push(bare_frame(k, w.truth[k].timestamp_s)));
@@ -388,21 +389,25 @@ TEST(Pipeline, AHalfTurnBetweenNeighbouringFramesIsNotARegistration) {
   EXPECT_TRUE(off);
 }
 
-// RANSAC, except that frame 21 registered to frame 20 comes out 1.5 m off along x with all its
-// inliers (repetitive texture matched one period off: a consistent but wrong motion).
+// RANSAC, except that frame To registered to frame From comes out 1.5 m off along x with all
+// its inliers (repetitive texture matched one period off: a consistent but wrong motion).
+template <std::size_t From, std::size_t To>
 struct OnePeriodOff {
   RansacSvdEstimator inner;
   RigidResult estimate(const Correspondences& c, const FrameFeatures& origin, const FrameFeatures& candidate) const {
     RigidResult r = inner.estimate(c);
-    if (origin.frame_index == 20 && candidate.frame_index == 21) r.T_origin_candidate.translation().x() += 1.5;
+    if (origin.frame_index == From && candidate.frame_index == To) r.T_origin_candidate.translation().x() += 1.5;
     return r;
   }
 };
 
-StepOutput run_one_period_off(const SyntheticWorld& w, double motion_gate_m) {
+// Every frame of `w` with frame To registered to frame From one period off, under the motion
+// gate `motion_gate_m`.
+template <std::size_t From, std::size_t To, class Selector = ConsecutiveSelector>
+StepOutput run_one_period_off(const SyntheticWorld& w, double motion_gate_m, Selector selector = {}) {
   PipelineSettings s;
   s.motion_gate_m = motion_gate_m;
-  return run_consecutive<OnePeriodOff>(w, s);
+  return run_consecutive<OnePeriodOff<From, To>>(w, s, std::move(selector));
 }
 
 TEST(Pipeline, ARegistrationFarFromTheTracksVelocityIsNotTaken) {
@@ -410,7 +415,7 @@ TEST(Pipeline, ARegistrationFarFromTheTracksVelocityIsNotTaken) {
   const Trajectory truth = truth_from_first(w);
   // At the default gate (0.5 m + half the predicted travel of a few centimetres) the wrong
   // 20 -> 21 is invalid; the backtrack registers 21 to 19 and the trajectory stays exact.
-  const StepOutput o = run_one_period_off(w, PipelineSettings{}.motion_gate_m);
+  const StepOutput o = run_one_period_off<20, 21>(w, PipelineSettings{}.motion_gate_m);
   EXPECT_TRUE(o.breaks.empty());
   bool seen = false;
   for (const auto& k : o.keyframes) {
@@ -423,11 +428,39 @@ TEST(Pipeline, ARegistrationFarFromTheTracksVelocityIsNotTaken) {
   }
   EXPECT_TRUE(seen);
   // Without the gate the wrong motion is taken: keyframe 21 is 1.5 m off.
-  const StepOutput off = run_one_period_off(w, 0.0);
+  const StepOutput off = run_one_period_off<20, 21>(w, 0.0);
   bool wrong = false;
   for (const auto& k : off.keyframes)
     if (k.frame.index == 21)
       wrong = std::abs((truth[21].T_world_camera.translation() - k.T_world_camera.translation()).norm() - 1.5) < 0.01;
+  EXPECT_TRUE(wrong);
+}
+
+// Keyframe steps of 20 frames, longer than the gate's 15-frame horizon: the track keeps the
+// keyframe before the last, so the velocity is known and the wrong 40 -> 60 is refused (the
+// track once dropped every keyframe older than the horizon, and with it the gate).
+TEST(Pipeline, TheMotionGateHoldsAfterKeyframeStepsLongerThanItsHorizon) {
+  const SyntheticWorld w(100, 0);
+  const Trajectory truth = truth_from_first(w);
+  ASSERT_GT(PipelineSettings{}.motion_gate_horizon, 0u);
+  ASSERT_LT(PipelineSettings{}.motion_gate_horizon, 20u);
+  const StepOutput o = run_one_period_off<40, 60>(w, PipelineSettings{}.motion_gate_m, StrideSelector{20});
+  bool seen = false;
+  for (const auto& k : o.keyframes) {
+    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
+        << "keyframe " << k.frame.index;
+    if (k.frame.index == 60) {
+      seen = true;
+      EXPECT_EQ(k.reference_frame_index, std::optional<std::size_t>(20));  // the backtrack
+    }
+  }
+  EXPECT_TRUE(seen);
+  // Without the gate keyframe 60 is 1.5 m off.
+  const StepOutput off = run_one_period_off<40, 60>(w, 0.0, StrideSelector{20});
+  bool wrong = false;
+  for (const auto& k : off.keyframes)
+    if (k.frame.index == 60)
+      wrong = std::abs((truth[60].T_world_camera.translation() - k.T_world_camera.translation()).norm() - 1.5) < 0.01;
   EXPECT_TRUE(wrong);
 }
 

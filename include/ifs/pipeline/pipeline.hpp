@@ -344,8 +344,8 @@ class Pipeline {
   }
 
   // The track's velocity [m per frame, world]: the displacement of the last keyframe from the
-  // earliest kept (at most motion_gate_horizon frames before it), when they span at least a
-  // third of the horizon; nullopt before that.
+  // earliest kept (the last one at least motion_gate_horizon frames before it, or the segment's
+  // first), when they span at least a third of the horizon; nullopt before that.
   std::optional<Eigen::Vector3d> track_velocity() const {
     if (track_.size() < 2) return std::nullopt;
     const std::size_t span = track_.back().first - track_.front().first;
@@ -409,7 +409,9 @@ class Pipeline {
     chosen.pose = ref.pose * chosen.last_result.T_origin_candidate;
     if (track_.empty()) track_.emplace_back(ref.frame_index, ref.pose.translation());
     track_.emplace_back(chosen.frame.index, chosen.pose.translation());
-    while (track_.size() > 1 && track_.back().first - track_.front().first > settings.motion_gate_horizon) track_.pop_front();
+    // The earliest kept keyframe is the last one at least motion_gate_horizon frames back, so a
+    // keyframe step longer than the horizon still leaves two to measure the velocity by.
+    while (track_.size() > 2 && track_.back().first - track_[1].first >= settings.motion_gate_horizon) track_.pop_front();
     if (chosen.frame.index > ref.frame_index)
       velocity_ = scale_motion(chosen.last_result.T_origin_candidate, 1.0 / double(chosen.frame.index - ref.frame_index));
     // After a backtrack the reference stays the keyframe before the next origin: the dead end
@@ -614,7 +616,7 @@ class Pipeline {
   std::optional<Reference> previous_;
   Pose last_pose_ = Pose::Identity();
   std::optional<Pose> velocity_;  ///< motion per frame of the last keyframe step
-  std::deque<std::pair<std::size_t, Eigen::Vector3d>> track_;  ///< the segment's keyframes of the last motion_gate_horizon frames: index, position
+  std::deque<std::pair<std::size_t, Eigen::Vector3d>> track_;  ///< the segment's keyframes since the last one at least motion_gate_horizon frames back: index, position
   std::map<std::pair<std::size_t, std::size_t>, Prefetched> prefetched_;  ///< (reference, frame) -> its registration
   std::vector<std::pair<std::size_t, Pose>> anchors_;  ///< the current window's registered frames: index, T_ref_frame
   int segment_ = 0;

@@ -54,7 +54,7 @@ struct PipelineSettings {
   /// Motion gate: a window frame's feature registration to its reference keyframe is invalid
   /// ("far from the track's velocity") when the camera position it gives is further than
   /// `motion_gate_m` + `motion_gate_fraction` x the predicted travel from where the track's
-  /// velocity over the last `motion_gate_horizon` frames of keyframes puts it; 0: off. On
+  /// velocity over at least the last `motion_gate_horizon` frames of keyframes puts it; 0: off. On
   /// repetitive texture a few inliers can agree on a motion one texture period off (a corridor's
   /// ceiling lights, doors), and when that frame is the window's best-supported one no witness
   /// is asked. A sensor carried at walking or running pace does not change its velocity by
