@@ -153,8 +153,11 @@ inline Played play_with_openni_here(const std::string& path, int timeout_ms) {
     p.color_mode = c.getVideoMode();
   }
   for (VideoStream* s : streams) s->start();
-  const int total = std::max(0, p.depth_declared) + std::max(0, p.color_declared);
-  for (int k = 0; k < total; ++k) {
+  // Until each stream has played its declared frames: the playback repeats, and one stream can
+  // run ahead of the other under load (its repeats are dropped here), so the counts end it.
+  const int want_depth = std::max(0, p.depth_declared), want_color = std::max(0, p.color_declared);
+  const int total = want_depth + want_color;
+  for (int k = 0; k < 4 * total && (int(p.depth.size()) < want_depth || int(p.color.size()) < want_color); ++k) {
     int ready = -1;
     if (OpenNI::waitForAnyStream(streams.data(), int(streams.size()), &ready, timeout_ms) != STATUS_OK) {
       p.timed_out = true;
@@ -162,18 +165,20 @@ inline Played play_with_openni_here(const std::string& path, int timeout_ms) {
     }
     VideoFrameRef f;
     streams[std::size_t(ready)]->readFrame(&f);
+    const bool is_depth = f.getSensorType() == SENSOR_DEPTH;
+    if (int((is_depth ? p.depth : p.color).size()) >= (is_depth ? want_depth : want_color)) continue;
     Played::Picture pic;
     pic.timestamp_us = f.getTimestamp();
     pic.frame_index = f.getFrameIndex();
     pic.width = f.getWidth();
     pic.height = f.getHeight();
-    const int bpp = f.getSensorType() == SENSOR_DEPTH ? 2 : 3;
+    const int bpp = is_depth ? 2 : 3;
     pic.bytes.resize(std::size_t(pic.width) * pic.height * bpp);
     for (int y = 0; y < pic.height; ++y)
       std::memcpy(pic.bytes.data() + std::size_t(y) * pic.width * bpp,
                   static_cast<const std::uint8_t*>(f.getData()) + std::size_t(y) * f.getStrideInBytes(),
                   std::size_t(pic.width) * bpp);
-    (f.getSensorType() == SENSOR_DEPTH ? p.depth : p.color).push_back(std::move(pic));
+    (is_depth ? p.depth : p.color).push_back(std::move(pic));
   }
   if (p.timed_out) {
     for (VideoStream* s : streams) s->stop();  // the player thread then idles; never freed,

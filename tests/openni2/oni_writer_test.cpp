@@ -278,6 +278,8 @@ TEST(OniWriter, RewritesTheKinectRecording) {
   auto src = open_oni(kinect);
   ASSERT_EQ(write_oni(*src, out.string()), 12u);
   const test::Played a = test::play_with_openni(kinect), b = test::play_with_openni(out.string());
+  ASSERT_EQ(a.depth.size(), 12u);
+  ASSERT_EQ(a.color.size(), 12u);
   ASSERT_EQ(b.depth.size(), 12u);
   ASSERT_EQ(b.color.size(), 12u);
   EXPECT_NEAR(b.hfov, a.hfov, 1e-5);
