@@ -344,9 +344,9 @@ struct FlipsOneStep {
   }
 };
 
-// Every frame of `w` through `selector` with `Estimator`, under `settings`.
+// Every frame of `w` through `selector` (default: consecutive) with `Estimator`, under `settings`.
 template <class Estimator, class Selector = ConsecutiveSelector>
-StepOutput run_consecutive(const SyntheticWorld& w, const PipelineSettings& settings, Selector selector = {}) {
+StepOutput run_with_estimator(const SyntheticWorld& w, const PipelineSettings& settings, Selector selector = {}) {
   Pipeline<PushOnly, WindowFeatureStore<SyntheticExtractor>, BruteForceMatcher, Selector, Estimator> p;
   p.store.extractor.world = &w;
   p.selector = std::move(selector);
@@ -357,10 +357,27 @@ StepOutput run_consecutive(const SyntheticWorld& w, const PipelineSettings& sett
   return all;
 }
 
+// Every keyframe of `o` on `truth` (position and rotation), and keyframe `frame` among them,
+// registered to `reference` (the detour that replaced a refused registration).
+void expect_exact_with_detour(const StepOutput& o, const Trajectory& truth, std::size_t frame, std::size_t reference) {
+  bool seen = false;
+  for (const auto& k : o.keyframes) {
+    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
+        << "keyframe " << k.frame.index;
+    EXPECT_LT(pose_difference(truth[k.frame.index].T_world_camera, k.T_world_camera).rotation_deg, 1e-4)
+        << "keyframe " << k.frame.index;
+    if (k.frame.index == frame) {
+      seen = true;
+      EXPECT_EQ(k.reference_frame_index, std::optional<std::size_t>(reference));
+    }
+  }
+  EXPECT_TRUE(seen) << "no keyframe " << frame;
+}
+
 StepOutput run_flipping(const SyntheticWorld& w, double max_rotation_rate_dps) {
   PipelineSettings s;
   s.max_rotation_rate_dps = max_rotation_rate_dps;
-  return run_consecutive<FlipsOneStep>(w, s);
+  return run_with_estimator<FlipsOneStep>(w, s);
 }
 
 TEST(Pipeline, AHalfTurnBetweenNeighbouringFramesIsNotARegistration) {
@@ -370,17 +387,7 @@ TEST(Pipeline, AHalfTurnBetweenNeighbouringFramesIsNotARegistration) {
   // is invalid; the backtrack registers 12 to 10 instead and the trajectory stays exact.
   const StepOutput o = run_flipping(w, PipelineSettings{}.max_rotation_rate_dps);
   EXPECT_TRUE(o.breaks.empty());
-  bool seen = false;
-  for (const auto& k : o.keyframes) {
-    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
-        << "keyframe " << k.frame.index;
-    EXPECT_LT(pose_difference(truth[k.frame.index].T_world_camera, k.T_world_camera).rotation_deg, 1e-4);
-    if (k.frame.index == 12) {
-      seen = true;
-      EXPECT_EQ(k.reference_frame_index, std::optional<std::size_t>(10));
-    }
-  }
-  EXPECT_TRUE(seen);
+  expect_exact_with_detour(o, truth, 12, 10);
   // Without the bound the flip is taken: keyframe 12 is half a turn off.
   const StepOutput flipped = run_flipping(w, 0.0);
   bool off = false;
@@ -407,7 +414,15 @@ template <std::size_t From, std::size_t To, class Selector = ConsecutiveSelector
 StepOutput run_one_period_off(const SyntheticWorld& w, double motion_gate_m, Selector selector = {}) {
   PipelineSettings s;
   s.motion_gate_m = motion_gate_m;
-  return run_consecutive<OnePeriodOff<From, To>>(w, s, std::move(selector));
+  return run_with_estimator<OnePeriodOff<From, To>>(w, s, std::move(selector));
+}
+
+// Whether keyframe `frame` of `o` is the one period (1.5 m) off that OnePeriodOff makes.
+bool one_period_off_at(const StepOutput& o, const Trajectory& truth, std::size_t frame) {
+  for (const auto& k : o.keyframes)
+    if (k.frame.index == frame)
+      return std::abs((truth[frame].T_world_camera.translation() - k.T_world_camera.translation()).norm() - 1.5) < 0.01;
+  return false;
 }
 
 TEST(Pipeline, ARegistrationFarFromTheTracksVelocityIsNotTaken) {
@@ -417,23 +432,10 @@ TEST(Pipeline, ARegistrationFarFromTheTracksVelocityIsNotTaken) {
   // 20 -> 21 is invalid; the backtrack registers 21 to 19 and the trajectory stays exact.
   const StepOutput o = run_one_period_off<20, 21>(w, PipelineSettings{}.motion_gate_m);
   EXPECT_TRUE(o.breaks.empty());
-  bool seen = false;
-  for (const auto& k : o.keyframes) {
-    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
-        << "keyframe " << k.frame.index;
-    if (k.frame.index == 21) {
-      seen = true;
-      EXPECT_EQ(k.reference_frame_index, std::optional<std::size_t>(19));
-    }
-  }
-  EXPECT_TRUE(seen);
+  expect_exact_with_detour(o, truth, 21, 19);
   // Without the gate the wrong motion is taken: keyframe 21 is 1.5 m off.
   const StepOutput off = run_one_period_off<20, 21>(w, 0.0);
-  bool wrong = false;
-  for (const auto& k : off.keyframes)
-    if (k.frame.index == 21)
-      wrong = std::abs((truth[21].T_world_camera.translation() - k.T_world_camera.translation()).norm() - 1.5) < 0.01;
-  EXPECT_TRUE(wrong);
+  EXPECT_TRUE(one_period_off_at(off, truth, 21));
 }
 
 // Keyframe steps of 20 frames, longer than the gate's 15-frame horizon: the track keeps the
@@ -445,23 +447,10 @@ TEST(Pipeline, TheMotionGateHoldsAfterKeyframeStepsLongerThanItsHorizon) {
   ASSERT_GT(PipelineSettings{}.motion_gate_horizon, 0u);
   ASSERT_LT(PipelineSettings{}.motion_gate_horizon, 20u);
   const StepOutput o = run_one_period_off<40, 60>(w, PipelineSettings{}.motion_gate_m, StrideSelector{20});
-  bool seen = false;
-  for (const auto& k : o.keyframes) {
-    EXPECT_LT((truth[k.frame.index].T_world_camera.translation() - k.T_world_camera.translation()).norm(), 1e-6)
-        << "keyframe " << k.frame.index;
-    if (k.frame.index == 60) {
-      seen = true;
-      EXPECT_EQ(k.reference_frame_index, std::optional<std::size_t>(20));  // the backtrack
-    }
-  }
-  EXPECT_TRUE(seen);
+  expect_exact_with_detour(o, truth, 60, 20);  // the backtrack
   // Without the gate keyframe 60 is 1.5 m off.
   const StepOutput off = run_one_period_off<40, 60>(w, 0.0, StrideSelector{20});
-  bool wrong = false;
-  for (const auto& k : off.keyframes)
-    if (k.frame.index == 60)
-      wrong = std::abs((truth[60].T_world_camera.translation() - k.T_world_camera.translation()).norm() - 1.5) < 0.01;
-  EXPECT_TRUE(wrong);
+  EXPECT_TRUE(one_period_off_at(off, truth, 60));
 }
 
 TEST(Pipeline, IsDeterministic) {
