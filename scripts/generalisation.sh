@@ -40,6 +40,7 @@ cat > "$OUT/plan.json" <<'EOF'
   {"name": "no dense fallback", "args": ["--no-dense-fallback"]},
   {"name": "no sigma gate", "args": ["--max-sigma", "0"]},
   {"name": "no motion gate", "args": ["--motion-gate", "0"]},
+  {"name": "rotation rate 600", "args": ["--max-rotation-rate", "600"]},
   {"name": "2 unobserved dof", "args": ["--max-unobserved-dof", "2"]},
   {"name": "consecutive", "args": ["--selector", "consecutive"]}
 ]}

@@ -383,7 +383,7 @@ StepOutput run_flipping(const SyntheticWorld& w, double max_rotation_rate_dps) {
 TEST(Pipeline, AHalfTurnBetweenNeighbouringFramesIsNotARegistration) {
   const SyntheticWorld w(30, 0);
   const Trajectory truth = truth_from_first(w);
-  // At the default bound (600 deg/s: 20 deg between frames 1/30 s apart) the flipped 11 -> 12
+  // At the default bound (400 deg/s: 13.3 deg between frames 1/30 s apart) the flipped 11 -> 12
   // is invalid; the backtrack registers 12 to 10 instead and the trajectory stays exact.
   const StepOutput o = run_flipping(w, PipelineSettings{}.max_rotation_rate_dps);
   EXPECT_TRUE(o.breaks.empty());

@@ -47,10 +47,12 @@ struct PipelineSettings {
   /// A registration that turns the camera faster than this [deg/s] over the time between its
   /// two frames is invalid ("implausible rotation rate"); 0: off. A hand-held or dog-borne
   /// sensor turns at about 200 deg/s at most (the ground truth of the hallway gaits peaks at
-  /// 190, 7-Scenes at 42, TUM fr1/xyz at 59); 600 leaves a 3x margin and still rejects the
-  /// half-turn flips that symmetric structure gives between frames a few apart. Needs the
-  /// frames' timestamps: pairs with no time between them are not checked.
-  double max_rotation_rate_dps = 600.0;
+  /// 190, 7-Scenes at 42, TUM fr1/xyz at 59); 400 leaves a 2x margin, rejects the half-turn
+  /// flips that symmetric structure gives between frames a few apart and the 10-15 deg one-frame
+  /// turns that a few inliers on a dim wall can agree on (chosen on the hallway tune split,
+  /// confirmed on the held-out ones: README, "Defaults"). Needs the frames' timestamps: pairs with
+  /// no time between them are not checked.
+  double max_rotation_rate_dps = 400.0;
   /// Motion gate: a window frame's feature registration to its reference keyframe is invalid
   /// ("far from the track's velocity") when the camera position it gives is further than
   /// `motion_gate_m` + `motion_gate_fraction` x the predicted travel from where the track's
