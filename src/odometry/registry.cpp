@@ -3,6 +3,8 @@
 // The registries of built-in selectors and estimators: one line each.
 #include <ifs/odometry/registry.hpp>
 
+#include <string>
+
 #include <ifs/core/error.hpp>
 #include <ifs/io/keyframe_list.hpp>
 #include <ifs/pipeline/selectors.hpp>
@@ -47,6 +49,9 @@ EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
 // PipelineConfig::max_unobserved_dof directions the geometry leaves unobserved (a corridor's
 // axis) keep the features' or the prediction's motion.
 EstimatorParts auto_parts(const PipelineConfig& c) {
+  // Six unobserved directions would leave ICP nothing to fit (the CLI checks the same range).
+  if (c.max_unobserved_dof < 0 || c.max_unobserved_dof > 5)
+    throw InvalidArgument("--max-unobserved-dof " + std::to_string(c.max_unobserved_dof) + ": expected 0 to 5");
   IcpPointToPlane d;
   d.settings.cloud.max_points = c.dense_points;
   d.settings.max_degenerate_dof = c.max_unobserved_dof;

@@ -55,6 +55,13 @@ TEST(MakePipeline, BadNamesAreRejectedWithTheRegistryNames) {
   c = {};
   c.selector = "manual";
   EXPECT_EQ(error_of(c), "--selector manual needs --keyframes FILE (frame indices)");
+  c = {};
+  c.max_unobserved_dof = 6;
+  EXPECT_EQ(error_of(c), "--max-unobserved-dof 6: expected 0 to 5");
+  c.max_unobserved_dof = -1;
+  EXPECT_EQ(error_of(c), "--max-unobserved-dof -1: expected 0 to 5");
+  c.max_unobserved_dof = 5;
+  EXPECT_EQ(error_of(c), "");
 }
 
 TEST(MakePipeline, RegistriesNameEveryBuiltIn) {
