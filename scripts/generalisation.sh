@@ -12,7 +12,7 @@
 #   tune     7scenes-seq frames 0-499 (stride 1, and stride 6 with gait blur);
 #            hallway trials of split "tune"
 #   confirm  7scenes-seq frames 500-999 (the same two ways); hallway trials of splits "confirm",
-#            "holdout", "holdout2", "holdout3" and "holdout4" (other seeds, and the plain / dim / sparse / noisy variants)
+#            "holdout", "holdout2", "holdout3", "holdout4" and "holdout5" (other seeds, and the plain / dim / sparse / noisy variants)
 # Methods: the defaults; `--preset paper` (the defaults before this change); each changed
 # default reverted alone; the consecutive selector (the ATE the defaults must beat).
 # Output: OUT/protocol.md (one table per part and input kind), and the `ifs compare` folders.
@@ -52,7 +52,7 @@ p['methods'] = [m for m in p['methods'] if m['name'] != 'consecutive']
 json.dump(p, open('$OUT/plan-hallway.json', 'w'))"
 
 if [[ " ${KINDS:-7scenes hallway} " == *" hallway "* && -z ${NO_RENDER:-} ]]; then  # NO_RENDER=1: use what is rendered
-  for split in tune confirm holdout holdout2 holdout3 holdout4; do
+  for split in tune confirm holdout holdout2 holdout3 holdout4 holdout5; do
     IFS_BIN="$IFS_BIN" bash scripts/hallway_set.sh "$split" "$HSET" --threads 2
   done
 fi
@@ -91,7 +91,7 @@ for part in "tune:--last 499" "confirm:--first 500"; do
   fi
   if [[ " $KINDS " == *" hallway "* ]]; then
     halls=()
-    for hs in $split $([[ $split == confirm ]] && echo holdout holdout2 holdout3 holdout4); do  # the held-out splits confirm
+    for hs in $split $([[ $split == confirm ]] && echo holdout holdout2 holdout3 holdout4 holdout5); do  # the held-out splits confirm
       mapfile -t -O "${#halls[@]}" halls < <(hallways_of "$hs")
     done
     for h in "${halls[@]}"; do

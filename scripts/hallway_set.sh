@@ -7,7 +7,7 @@
 # The splits are the lines of scripts/hallway_splits.txt (split trial variant seed length_m), so
 # that every script reads the same list (the file says what each split is and when it was
 # added): tune (the trials defaults may be chosen on), and the held-out confirm, holdout,
-# holdout2, holdout3 and holdout4. A 44 m trial renders in 30-60 s on 2 cores.
+# holdout2, holdout3, holdout4 and holdout5. A 44 m trial renders in 30-60 s on 2 cores.
 # THE CONFIRMATION TRIALS MUST NEVER BE USED FOR TUNING: choose parameters and defaults on `tune`
 # only, then run `confirm` once to check that they carry over to hallways they were not chosen on.
 #
