@@ -41,6 +41,7 @@ cat > "$OUT/plan.json" <<'EOF'
   {"name": "no sigma gate", "args": ["--max-sigma", "0"]},
   {"name": "no motion gate", "args": ["--motion-gate", "0"]},
   {"name": "rotation rate 600", "args": ["--max-rotation-rate", "600"]},
+  {"name": "no ICP override", "args": ["--dense-override-dof", "-1"]},
   {"name": "2 unobserved dof", "args": ["--max-unobserved-dof", "2"]},
   {"name": "consecutive", "args": ["--selector", "consecutive"]}
 ]}

@@ -178,6 +178,7 @@ void reject_options_that_do_not_apply(const CLI::App& cmd, const PipelineConfig&
       {"--klt-mode", c.correspondence == "klt", "--correspondence klt"},
       {"--dense", c.estimator == "hybrid", "--estimator hybrid"},
       {"--refine-below", c.estimator == "auto", "--estimator auto (the default)"},
+      {"--dense-override-dof", c.estimator == "auto", "--estimator auto (the default)"},
   };
   for (const Rule& r : rules)
     if (cmd.count(r.option) > 0 && !r.applies)
@@ -286,6 +287,12 @@ void add_run(CLI::App& app, bool dry) {
                   "(0: none; more inliers: the features are trusted as they are)")
       ->capture_default_str()
       ->check(whole(0, 1e6));
+  cmd->add_option("--dense-override-dof", a->config.dense_override_dof,
+                  "auto: ICP's refinement of a keyframe step replaces RANSAC's pose even where the two disagree "
+                  "beyond 0.10 m / 5 deg (positions within 0.4 m) when it leaves at most this many directions "
+                  "unobserved (-1: never)")
+      ->capture_default_str()
+      ->check(in_range(-1, 6));
   cmd->add_option("--degenerate-eigenvalue", a->config.degenerate_eigenvalue,
                   "auto: per-pair information eigenvalue below which a motion direction counts as unobserved "
                   "(kept from the features or the prediction)")

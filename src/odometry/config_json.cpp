@@ -65,6 +65,7 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"degenerate_eigenvalue", c.degenerate_eigenvalue},
                             {"max_unobserved_dof", c.max_unobserved_dof},
                             {"refine_below_inliers", c.refine_below_inliers},
+                            {"dense_override_dof", c.dense_override_dof},
                             {"guided", c.guided.enabled},
                             {"guided_trigger_inliers", c.guided.trigger_inliers},
                             {"guided_radius_m", c.guided.radius_m},

@@ -52,6 +52,8 @@ EstimatorParts auto_parts(const PipelineConfig& c) {
   // Six unobserved directions would leave ICP nothing to fit (the CLI checks the same range).
   if (c.max_unobserved_dof < 0 || c.max_unobserved_dof > 5)
     throw InvalidArgument("--max-unobserved-dof " + std::to_string(c.max_unobserved_dof) + ": expected 0 to 5");
+  if (c.dense_override_dof < -1 || c.dense_override_dof > 6)
+    throw InvalidArgument("--dense-override-dof " + std::to_string(c.dense_override_dof) + ": expected -1 to 6");
   IcpPointToPlane d;
   d.settings.cloud.max_points = c.dense_points;
   d.settings.max_degenerate_dof = c.max_unobserved_dof;
@@ -59,6 +61,7 @@ EstimatorParts auto_parts(const PipelineConfig& c) {
   d.settings.depth_weighted = c.depth_weighted;
   DenseEstimator<IcpPointToPlane> e(d, RansacSvdEstimator(c.ransac_settings()), DenseMode::kFeaturesFirst);
   e.gate.refine_below_inliers = c.refine_below_inliers;
+  e.gate.override_max_dof = c.dense_override_dof;
   EstimatorParts parts;
   parts.estimator = AnyRigidEstimator(std::move(e));
   parts.make_cloud = [d](const Frame& f) { return std::make_shared<const PreparedCloud>(d.make_cloud(f)); };

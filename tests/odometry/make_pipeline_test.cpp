@@ -62,6 +62,9 @@ TEST(MakePipeline, BadNamesAreRejectedWithTheRegistryNames) {
   EXPECT_EQ(error_of(c), "--max-unobserved-dof -1: expected 0 to 5");
   c.max_unobserved_dof = 5;
   EXPECT_EQ(error_of(c), "");
+  c = {};
+  c.dense_override_dof = -2;
+  EXPECT_EQ(error_of(c), "--dense-override-dof -2: expected -1 to 6");
 }
 
 TEST(MakePipeline, RegistriesNameEveryBuiltIn) {

@@ -73,6 +73,9 @@ struct PipelineConfig {
   int max_unobserved_dof = 3;
   /// `auto`: keyframe steps with fewer RANSAC inliers than this are refined by ICP (0: none).
   int refine_below_inliers = RefineGate{}.refine_below_inliers;
+  /// `auto`: ICP's refinement replaces RANSAC's pose beyond the agreement bounds where it leaves
+  /// at most this many directions unobserved (RefineGate::override_max_dof; -1: never).
+  int dense_override_dof = RefineGate{}.override_max_dof;
   GuidedSettings guided;                               ///< motion-aware matching
   bool dense_fallback = PipelineSettings{}.dense_fallback;
   double ransac_threshold_m = RansacSettings{}.inlier_threshold_m;
@@ -198,6 +201,7 @@ inline PipelineConfig apply_preset(PipelineConfig c, const std::string& name) {
     c.ransac_prerejection = false;
     c.max_rotation_rate_dps = 0.0;
     c.motion_gate_m = 0.0;
+    c.dense_override_dof = -1;
     c.backend.loops = c.backend.rejoin = c.backend.optimize = false;
     c.backend.local_edges = 0;
     return c;

@@ -97,6 +97,16 @@ struct RefineGate {
   /// (ICP slid into another minimum: the features disagree with it).
   double max_translation_m = 0.10;
   double max_rotation_deg = 5.0;
+  /// Beyond those bounds ICP's pose still replaces RANSAC's (method "icp>ransac") when ICP
+  /// leaves at most `override_max_dof` directions unobserved and moves the position by at most
+  /// `override_max_translation_m`: the geometry pins the rotation, which a few feature inliers
+  /// clustered on dim or repetitive texture can get several degrees wrong, while the features
+  /// pin the position, along which ICP slides where walls are all it sees. Chosen on the tune
+  /// hallways and the earlier held-out ones (README, "Defaults"): the steps it corrected moved
+  /// 0.04-0.24 m, the ones where ICP was wrong (doubled depth noise) 0.57-0.87 m; with three
+  /// unobserved directions ICP was wrong on every such step. -1: never.
+  int override_max_dof = 2;
+  double override_max_translation_m = 0.4;
 };
 
 /// A RigidEstimator over the clouds that WithDenseCloud keeps in FrameData. The result's `method` says which
@@ -147,8 +157,9 @@ class DenseEstimator {
 
   /// kFeaturesFirst: a valid RANSAC step with fewer than gate.refine_below_inliers inliers
   /// refined by ICP from it, kept when ICP is valid and
-  /// within `gate` of it (method "ransac+icp"; inliers stay RANSAC's; directions the geometry
-  /// does not observe keep RANSAC's motion when the dense settings allow degenerate ones);
+  /// within `gate` of it (method "ransac+icp"), or beyond it where the gate's override allows
+  /// ("icp>ransac"); inliers stay RANSAC's; directions the geometry
+  /// does not observe keep RANSAC's motion when the dense settings allow degenerate ones;
   /// otherwise, and in the other modes, `r` unchanged.
   RigidResult refine(const RigidResult& r, const FrameData& origin, const FrameData& candidate) const {
     if (mode != DenseMode::kFeaturesFirst || !r.valid) return r;
@@ -160,11 +171,13 @@ class DenseEstimator {
     RigidResult refined = dense.register_prepared(*o, k->cloud(), r.T_origin_candidate);
     if (!refined.valid) return r;
     const PoseDifference d = pose_difference(r.T_origin_candidate, refined.T_origin_candidate);
-    if (d.translation_m > gate.max_translation_m || d.rotation_deg > gate.max_rotation_deg) return r;
+    const bool agrees = d.translation_m <= gate.max_translation_m && d.rotation_deg <= gate.max_rotation_deg;
+    if (!agrees && (refined.degenerate_dof > gate.override_max_dof || d.translation_m > gate.override_max_translation_m))
+      return r;
     RigidResult out = r;
     out.T_origin_candidate = refined.T_origin_candidate;
     out.degenerate_dof = refined.degenerate_dof;
-    out.method = "ransac+icp";
+    out.method = agrees ? "ransac+icp" : "icp>ransac";
     return out;
   }
 

@@ -96,3 +96,59 @@ TEST(DeferredHybrid, CompletedIsTheUndeferredResult) {
 }
 
 }  // namespace
+
+namespace {
+
+using AutoEstimator = DenseIn<ifs::IcpPointToPlane, ifs::DenseMode::kFeaturesFirst>;
+
+// A weak keyframe step (fewer RANSAC inliers than refine_below_inliers) that RANSAC got
+// `off_deg` wrong about `axis`, its position `off_m` wrong along x, as few clustered inliers
+// on dim texture can.
+ifs::RigidResult weak_ransac_step(const AutoEstimator::policy_type& e, const ifs::Pose& T, double off_deg, double off_m) {
+  ifs::RigidResult r;
+  r.valid = true;
+  r.inliers = e.gate.refine_below_inliers - 1;
+  r.method = "ransac";
+  r.T_origin_candidate = T * ifs::testing::motion({off_m, 0.0, 0.0}, off_deg, {0.2, 1.0, 0.1});
+  return r;
+}
+
+// The `auto` estimator's refinement where RANSAC's rotation is 8 deg wrong: ICP from it reaches
+// the true motion, beyond the agreement bounds (0.10 m / 5 deg), and its pose replaces RANSAC's
+// ("icp>ransac"): the room's geometry leaves no direction unobserved and the position moved
+// little. With the override off (override_max_dof -1), or where ICP would move the position
+// further than override_max_translation_m, RANSAC's pose is kept as it was; within the bounds
+// the refinement is the usual "ransac+icp".
+TEST(FeaturesFirst, ICPReplacesAWeakStepsRotationBeyondTheBoundsWhereTheGeometryPinsIt) {
+  const auto e = AutoEstimator::make();
+  const ifs::Pose T = ifs::testing::motion({0.02, -0.01, 0.015}, 1.5, {1.0, 2.0, 0.5});
+  const auto c = ifs::testing::estimator_case<AutoEstimator>(e, T);
+  const ifs::RigidResult wrong = weak_ransac_step(e, T, 8.0, 0.03);
+  ASSERT_GT(ifs::pose_difference(T, wrong.T_origin_candidate).rotation_deg, e.gate.max_rotation_deg);
+
+  const ifs::RigidResult out = e.refine(wrong, c.origin, c.candidate);
+  EXPECT_TRUE(out.valid);
+  EXPECT_STREQ(out.method, "icp>ransac");
+  EXPECT_EQ(out.degenerate_dof, 0);
+  EXPECT_EQ(out.inliers, wrong.inliers) << "the inliers stay the features' own";
+  const ifs::PoseDifference d = ifs::pose_difference(T, out.T_origin_candidate);
+  EXPECT_LT(d.rotation_deg, 0.5);
+  EXPECT_LT(d.translation_m, 0.01);
+
+  auto never = e;
+  never.gate.override_max_dof = -1;
+  const ifs::RigidResult kept = never.refine(wrong, c.origin, c.candidate);
+  EXPECT_STREQ(kept.method, "ransac");
+  EXPECT_EQ(kept.T_origin_candidate.matrix(), wrong.T_origin_candidate.matrix());
+
+  auto near = e;
+  near.gate.override_max_translation_m = 0.5 * ifs::pose_difference(out.T_origin_candidate, wrong.T_origin_candidate).translation_m;
+  EXPECT_STREQ(near.refine(wrong, c.origin, c.candidate).method, "ransac");
+
+  const ifs::RigidResult close = weak_ransac_step(e, T, 2.0, 0.03);
+  const ifs::RigidResult refined = never.refine(close, c.origin, c.candidate);
+  EXPECT_STREQ(refined.method, "ransac+icp");
+  EXPECT_LT(ifs::pose_difference(T, refined.T_origin_candidate).rotation_deg, 0.5);
+}
+
+}  // namespace
