@@ -117,11 +117,12 @@ TEST(RunOdometry, DefaultsEqualTheTypedPipelineOnRealFrames) {
   EXPECT_EQ(progress_calls, 90u);
   ASSERT_GE(run.trajectory.size(), 3u);
 
-  // The default estimator, `auto`, typed: RANSAC for the selector, point-to-plane ICP (two
-  // unobserved directions allowed) for weak keyframe steps and the dense fallback. The typed
-  // store makes every cloud at extraction, make_pipeline's on first use: the same clouds.
+  // The default estimator, `auto`, typed: RANSAC for the selector, point-to-plane ICP (up to
+  // max_unobserved_dof unobserved directions allowed) for weak keyframe steps and the dense
+  // fallback. The typed store makes every cloud at extraction, make_pipeline's on first use:
+  // the same clouds.
   IcpPointToPlane icp;
-  icp.settings.max_degenerate_dof = 2;
+  icp.settings.max_degenerate_dof = c.max_unobserved_dof;
   icp.settings.min_constraint_eigenvalue = c.degenerate_eigenvalue;
   using Store = WindowFeatureStore<WithDenseCloud<FeatureExtractor, IcpPointToPlane>>;
   DenseEstimator<IcpPointToPlane> estimator(icp, RansacSvdEstimator(c.ransac_settings()), DenseMode::kFeaturesFirst);
