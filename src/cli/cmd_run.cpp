@@ -292,7 +292,7 @@ void add_run(CLI::App& app, bool dry) {
                   "beyond 0.10 m / 5 deg (positions within 0.4 m) when it leaves at most this many directions "
                   "unobserved (-1: never)")
       ->capture_default_str()
-      ->check(in_range(-1, 6));
+      ->check(in_range(PipelineConfig::kDenseOverrideDofMin, PipelineConfig::kDenseOverrideDofMax));
   cmd->add_option("--degenerate-eigenvalue", a->config.degenerate_eigenvalue,
                   "auto: per-pair information eigenvalue below which a motion direction counts as unobserved "
                   "(kept from the features or the prediction)")
@@ -302,7 +302,7 @@ void add_run(CLI::App& app, bool dry) {
                   "auto: point-to-plane ICP with up to this many unobserved directions is not a failure (they "
                   "keep the features' or the prediction's motion; 0: any is a failure)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 5));
+      ->check(CLI::Range(0, PipelineConfig::kMaxUnobservedDofLimit));
   cmd->add_option("--correspondence", a->config.correspondence,
                  "descriptors (feature matching) | klt (Shi-Tomasi corners tracked by pyramidal KLT)")
       ->capture_default_str();

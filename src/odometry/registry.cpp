@@ -49,11 +49,14 @@ EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
 // PipelineConfig::max_unobserved_dof directions the geometry leaves unobserved (a corridor's
 // axis) keep the features' or the prediction's motion.
 EstimatorParts auto_parts(const PipelineConfig& c) {
-  // Six unobserved directions would leave ICP nothing to fit (the CLI checks the same range).
-  if (c.max_unobserved_dof < 0 || c.max_unobserved_dof > 5)
-    throw InvalidArgument("--max-unobserved-dof " + std::to_string(c.max_unobserved_dof) + ": expected 0 to 5");
-  if (c.dense_override_dof < -1 || c.dense_override_dof > 6)
-    throw InvalidArgument("--dense-override-dof " + std::to_string(c.dense_override_dof) + ": expected -1 to 6");
+  // The ranges the CLI checks too (PipelineConfig's limits).
+  if (c.max_unobserved_dof < 0 || c.max_unobserved_dof > PipelineConfig::kMaxUnobservedDofLimit)
+    throw InvalidArgument("--max-unobserved-dof " + std::to_string(c.max_unobserved_dof) + ": expected 0 to " +
+                          std::to_string(PipelineConfig::kMaxUnobservedDofLimit));
+  if (c.dense_override_dof < PipelineConfig::kDenseOverrideDofMin || c.dense_override_dof > PipelineConfig::kDenseOverrideDofMax)
+    throw InvalidArgument("--dense-override-dof " + std::to_string(c.dense_override_dof) + ": expected " +
+                          std::to_string(PipelineConfig::kDenseOverrideDofMin) + " to " +
+                          std::to_string(PipelineConfig::kDenseOverrideDofMax));
   IcpPointToPlane d;
   d.settings.cloud.max_points = c.dense_points;
   d.settings.max_degenerate_dof = c.max_unobserved_dof;

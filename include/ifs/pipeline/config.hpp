@@ -71,11 +71,14 @@ struct PipelineConfig {
   /// hallway's noisy variant) the dense fallback found three directions unobserved on every
   /// frame of a window and broke tracking; chosen on the tune hallways (2 and 3 tried), see README.
   int max_unobserved_dof = 3;
+  /// The most max_unobserved_dof may be (six would leave ICP nothing to fit), here and in the CLI.
+  static constexpr int kMaxUnobservedDofLimit = 5;
   /// `auto`: keyframe steps with fewer RANSAC inliers than this are refined by ICP (0: none).
   int refine_below_inliers = RefineGate{}.refine_below_inliers;
   /// `auto`: ICP's refinement replaces RANSAC's pose beyond the agreement bounds where it leaves
   /// at most this many directions unobserved (RefineGate::override_max_dof; -1: never).
   int dense_override_dof = RefineGate{}.override_max_dof;
+  static constexpr int kDenseOverrideDofMin = -1, kDenseOverrideDofMax = 6;  ///< its range, here and in the CLI
   GuidedSettings guided;                               ///< motion-aware matching
   bool dense_fallback = PipelineSettings{}.dense_fallback;
   double ransac_threshold_m = RansacSettings{}.inlier_threshold_m;
