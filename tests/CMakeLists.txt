@@ -11,7 +11,7 @@ set(IFS_SLOW_TESTS
     RunCli.KltWithTheBackEndOnItsOwnThreadGivesTheSameOutputAndCountsTheKeptImages
     KltCli.ChainUnderIfsOnTheFirst300FramesOf7Scenes
     IfsVerificationReal.ARegistrationMovedByOneTexturePeriodIsCaught
-    Backend.AcceptedLoopsAgreeWithTheGroundTruth
+    Backend.OnAll7ScenesLoopsAgreeWithTheGroundTruthAndTheAteMeetsTheTarget
     OdometryReal.IfsBeatsConsecutiveAtStride4WithGaitBlur
     OdometryReal.IfsOnAllOf7ScenesMeetsTheAccuracyTarget
     SevenScenes.ReadsAllThousandFramesWithPlausibleDepthAndGroundTruth

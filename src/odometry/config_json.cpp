@@ -77,6 +77,9 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"backend_local_edges", c.backend.local_edges},
                             {"loop_every", c.backend.loop_every},
                             {"loop_min_inliers", c.backend.verify.min_inliers},
+                            {"loop_max_refine_deg", c.backend.verify.max_refine_deg},
+                            {"backend_edge_floor_m", c.backend.edge_floor_m},
+                            {"backend_edge_floor_deg", c.backend.edge_floor_deg},
                             {"model", c.map ? c.model : std::string("none")},
                             {"mesh_voxel_m", c.mesh_voxel_m},
                             {"mesh_pixel_step", c.mesh_pixel_step}};

@@ -5,6 +5,7 @@
 // pieces and unconfirmed candidates left alone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -223,6 +224,85 @@ TEST(KeyframeGraph, WithoutLoopsOnlyOdometryAndLocalEdges) {
   // The poses are the odometry's: the drift is still there.
   const PoseDifference end = pose_difference(w.truth.front().inverse() * w.truth.back(), g.graph().nodes.back().T_world_camera);
   EXPECT_GT(end.rotation_deg, 5.0);  // 24 steps of 0.3 deg
+}
+
+// The floor is added to each registration's covariance: an edge's covariance is the one without
+// the floor plus the floor's variances on the diagonal (rotation first, then position), so no
+// edge claims to be surer than the floor, however many inliers it has.
+TEST(KeyframeGraph, EveryEdgesCovarianceIsTheRegistrationsPlusTheFloor) {
+  const Room room(1);
+  const Walk w = walk(room, out_and_back(), 0.3);
+  BackendSettings none;
+  none.edge_floor_m = 0.0;
+  none.edge_floor_deg = 0.0;
+  const BackendSettings floored;  // the defaults
+  ASSERT_GT(floored.edge_floor_m, 0.0);
+  ASSERT_GT(floored.edge_floor_deg, 0.0);
+  Graph a = make_graph(none), b = make_graph(floored);
+  for (std::size_t i = 0; i < w.events.size(); ++i) a.add(w.events[i], w.features[i]), b.add(w.events[i], w.features[i]);
+  ASSERT_EQ(a.graph().edges.size(), b.graph().edges.size());
+  ASSERT_GT(a.graph().edges.size(), w.events.size());
+  const double fr = floored.edge_floor_deg * kPi / 180.0, ft = floored.edge_floor_m;
+  Eigen::Matrix<double, 6, 1> floor;
+  floor << fr * fr, fr * fr, fr * fr, ft * ft, ft * ft, ft * ft;
+  double smallest_unfloored_sigma_m = 1.0;
+  for (std::size_t i = 0; i < a.graph().edges.size(); ++i) {
+    const auto& ea = a.graph().edges[i];
+    const auto& eb = b.graph().edges[i];
+    ASSERT_EQ(ea.from, eb.from);
+    ASSERT_EQ(ea.to, eb.to);
+    const Information6 Ca = ea.information.inverse(), Cb = eb.information.inverse();
+    Information6 expected = Ca;
+    expected.diagonal() += floor;
+    EXPECT_LT((Cb - expected).norm(), 1e-9 * expected.norm()) << "edge " << i;
+    for (int k = 0; k < 6; ++k) EXPECT_GE(Cb(k, k), floor(k) * (1.0 - 1e-9)) << "edge " << i << " axis " << k;
+    smallest_unfloored_sigma_m = std::min(smallest_unfloored_sigma_m, std::sqrt(Ca(3, 3)));
+  }
+  // The registrations' own claims go below the floor (the surest edge's position sigma is a
+  // fraction of it), so the floor is what bounds them here.
+  EXPECT_LT(smallest_unfloored_sigma_m, 0.5 * ft);
+}
+
+// A loop the consistency check removed is judged again at the next optimisation: the optimiser
+// sees it active again, and the candidate's verdict is the last optimisation's.
+TEST(KeyframeGraph, ALoopTheCheckRemovedIsJudgedAgainAtTheNextOptimisation) {
+  const Room room(1);
+  const Walk w = walk(room, out_and_back(), 0.3);
+  std::size_t calls = 0, removed_first = 0;
+  std::vector<std::size_t> active_loops_seen;
+  Graph g = make_graph(BackendSettings{}, [&](PoseGraph& pg) {
+    ++calls;
+    std::size_t active = 0;
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < pg.edges.size(); ++i) {
+      if (pg.edges[i].kind != EdgeKind::kLoop) continue;
+      active += pg.edges[i].active ? 1 : 0;
+      if (calls == 1) pg.edges[i].active = false, out.push_back(i);  // the first check removes every loop
+    }
+    active_loops_seen.push_back(active);
+    removed_first += out.size();
+    return out;
+  });
+  std::size_t removed_reported = 0;
+  bool removed_after_first = false;
+  for (std::size_t i = 0; i < w.events.size(); ++i) {
+    const GraphUpdate up = g.add(w.events[i], w.features[i]);
+    removed_reported += up.edges_removed;
+    if (calls == 1 && up.optimized)
+      for (const auto& c : g.candidates()) removed_after_first = removed_after_first || (c.accepted && c.removed);
+  }
+  ASSERT_TRUE(g.finish());
+  ASSERT_GE(calls, 2u);
+  EXPECT_GT(removed_first, 0u);
+  EXPECT_EQ(removed_reported, removed_first);
+  EXPECT_TRUE(removed_after_first);
+  // Every later optimisation saw every loop accepted so far, the removed one included.
+  std::size_t loops = 0;
+  for (const auto& e : g.graph().edges) loops += e.kind == EdgeKind::kLoop ? 1 : 0;
+  EXPECT_EQ(active_loops_seen.back(), loops);
+  for (std::size_t k = 1; k < active_loops_seen.size(); ++k) EXPECT_GE(active_loops_seen[k], active_loops_seen[k - 1]);
+  for (const auto& e : g.graph().edges) EXPECT_TRUE(e.active);
+  for (const auto& c : g.candidates()) EXPECT_FALSE(c.removed) << c.from_frame_index << " -> " << c.to_frame_index;
 }
 
 TEST(KeyframeGraph, RejoinsABrokenSegmentWhereItWas) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include <ifs/core/error.hpp>
+#include <ifs/eval/alignment.hpp>
 #include <ifs/odometry/odometry.hpp>
 
 #include "odometry/frame_damage.hpp"
@@ -109,7 +110,11 @@ TEST(Backend, AStretchNoRigidMotionReachesStaysItsOwnPiece) {
   EXPECT_EQ(run.backend->pieces, run.breaks.size() + 1);
 }
 
-TEST(Backend, AcceptedLoopsAgreeWithTheGroundTruth) {
+// All of 7scenes-seq at the defaults (the camera revisits the kitchen): the back-end's
+// acceptance, every loop it keeps within 0.10 m / 3 deg of the ground truth's relative pose and
+// the optimised keyframe trajectory at most 0.030 m ATE (measured 0.0270 m; the odometry
+// alone 0.0441 m).
+TEST(Backend, OnAll7ScenesLoopsAgreeWithTheGroundTruthAndTheAteMeetsTheTarget) {
   const PipelineConfig c = config(999);
   auto src = open_input(test::data("7scenes-seq").string(), c.source);
   const OdometryRun run = run_odometry(*src, c);
@@ -127,6 +132,15 @@ TEST(Backend, AcceptedLoopsAgreeWithTheGroundTruth) {
     EXPECT_LT(d.rotation_deg, 3.0) << from.frame_index << " -> " << to.frame_index;
   }
   EXPECT_GT(accepted, 0u);
+  if (!run.backend->optimizer_available) GTEST_SKIP() << "built without Ceres: nothing optimised";
+  const AteResult optimised = absolute_trajectory_error(*src->ground_truth(), run.trajectory);
+  const AteResult odometry = absolute_trajectory_error(*src->ground_truth(), run.backend->odometry);
+  ASSERT_TRUE(optimised.valid && odometry.valid);
+  RecordProperty("ate_rmse_m", std::to_string(optimised.translation.rmse));
+  RecordProperty("odometry_ate_rmse_m", std::to_string(odometry.translation.rmse));
+  EXPECT_EQ(optimised.pairs.size(), odometry.pairs.size());
+  EXPECT_LE(optimised.translation.rmse, 0.030) << "odometry " << odometry.translation.rmse;
+  EXPECT_LT(optimised.translation.rmse, 0.8 * odometry.translation.rmse);
 }
 
 // run.json's counts: a loop removed by the consistency check is not kept, a join is not a loop.

@@ -70,7 +70,7 @@ struct LoopRow {
   double overlap = -1.0;  ///< -1: no dense refinement
   bool accepted = false;
   bool join = false;
-  bool removed = false;   ///< accepted, then removed by the optimiser's consistency check
+  bool removed = false;   ///< accepted, then removed by the last optimisation's consistency check
   std::string reason;     ///< why it was rejected ("" when accepted)
 };
 

@@ -32,7 +32,11 @@ struct LoopVerification {
   /// candidate's cloud with a partner in the other cloud, and how far it may move the estimate.
   double min_overlap = 0.3;
   double max_refine_m = 0.10;
-  double max_refine_deg = 3.0;
+  /// A loop whose dense refinement turns the feature estimate by more than this is not
+  /// determined: the two registrations disagree. Chosen on 7-Scenes frames 0-499 (the tuning
+  /// half): the three loops there that are 3.3-3.8 deg off the ground truth were turned by
+  /// 1.89-2.49 deg, the seven right ones by at most 1.59 deg (it was 3 deg).
+  double max_refine_deg = 1.75;
   /// Temporal consistency: the keyframe before the query (in its segment) registered to the same
   /// target must agree with the route through the query (odometry edge, then the loop); for a
   /// segment's first keyframe, the query registered to the target's reference keyframe must
@@ -79,6 +83,17 @@ struct BackendSettings {
   /// Directions a registration leaves unobserved keep a weak constraint (information at least
   /// this on every axis: one sigma of 1 m or 1 rad) so that the graph stays solvable.
   double min_information = 1.0;
+  /// The error a registration makes whatever its support, added to every edge's covariance (one
+  /// sigma per axis, position and rotation; 0: none). A registration's information counts its
+  /// inliers or ICP pairs as independent, so an edge with 300 inliers claims a fraction of a
+  /// millimetre, while what limits it (depth bias, calibration, the colour-to-depth mapping)
+  /// does not average out: without a floor the strongest loops had the largest chi2, and the
+  /// consistency check removed 18 of 7-Scenes' 39 loops, the best among them. Set from the
+  /// registrations' own error on 7-Scenes frames 0-499 (the tuning half): the odometry edges'
+  /// median error against the ground truth, 1.27 cm and 0.385 deg, over 1.538 (the median of a
+  /// chi with 3 degrees of freedom) per axis.
+  double edge_floor_m = 0.008;
+  double edge_floor_deg = 0.25;
   AppearanceSettings appearance;
 };
 

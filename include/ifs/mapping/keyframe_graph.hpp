@@ -44,7 +44,7 @@ struct LoopCandidate {
   bool accepted = false;
   std::string reason;                ///< why it was rejected ("" when accepted)
   bool join = false;                 ///< it joins two pieces (a re-join)
-  bool removed = false;              ///< accepted, then removed by the optimiser's consistency check
+  bool removed = false;              ///< accepted, then removed by the last optimisation's consistency check
   std::size_t edge = 0;              ///< its edge in the graph, when accepted
 };
 
@@ -188,8 +188,14 @@ class KeyframeGraph {
     }
     I = 0.5 * (I + I.transpose());
     Eigen::SelfAdjointEigenSolver<Information6> es(I);
-    Eigen::Matrix<double, 6, 1> ev = es.eigenvalues().cwiseMax(s_.min_information);
-    return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::Matrix<double, 6, 1> ev = es.eigenvalues().cwiseMax(s_.min_information);
+    const double fr = std::max(0.0, s_.edge_floor_deg) * EIGEN_PI / 180.0, ft = std::max(0.0, s_.edge_floor_m);
+    if (!(fr > 0.0) && !(ft > 0.0)) return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+    // The floor is a covariance: added to the registration's (rotation first), then inverted.
+    Information6 C = es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+    C.diagonal() += (Eigen::Matrix<double, 6, 1>() << fr * fr, fr * fr, fr * fr, ft * ft, ft * ft, ft * ft).finished();
+    Eigen::SelfAdjointEigenSolver<Information6> ec(0.5 * (C + C.transpose()));
+    return ec.eigenvectors() * ec.eigenvalues().cwiseInverse().asDiagonal() * ec.eigenvectors().transpose();
   }
 
   std::size_t add_edge(std::size_t from, std::size_t to, const RigidResult& r, EdgeKind kind) {
@@ -278,10 +284,14 @@ class KeyframeGraph {
       const PoseDifference dd = pose_difference(r.T_origin_candidate, d.T_origin_candidate);
       if (dd.translation_m > v.max_refine_m || dd.rotation_deg > v.max_refine_deg)
         return c.reason = "dense refinement disagrees", false;
-      if (d.degenerate_dof == 0) {
-        r.T_origin_candidate = d.T_origin_candidate;
-        r.information += d.information;
-      }
+      // The dense alignment's pose is taken wherever it converged (also where its own overlap
+      // test, stricter than a loop's, failed); directions the geometry leaves unobserved keep
+      // the feature estimate's motion (the dense estimator starts from it and holds them).
+      // (Taking it only where no direction was unobserved kept the feature pose for 29 of
+      // 7-Scenes' 39 loops: across wide baselines those were 3.2 cm / 1.45 deg off the ground
+      // truth (median), refined 2.9 cm / 1.05 deg.)
+      r.T_origin_candidate = d.T_origin_candidate;
+      r.information += d.information;
     }
     if (!c.join) {
       // A loop within a piece corrects the drift the graph accumulated between its ends: more
@@ -409,9 +419,15 @@ class KeyframeGraph {
     return accepted;
   }
 
+  // Every optimisation judges every loop and join afresh: one the consistency check removed
+  // while the graph knew less may agree with it now (a removal is not for ever; the last
+  // optimisation's verdict is the run's).
   std::size_t optimize() {
+    for (auto& e : graph_.edges)
+      if (e.kind == EdgeKind::kLoop || e.kind == EdgeKind::kJoin) e.active = true;
     const std::vector<std::size_t> removed = opt_(graph_);
     ++optimizations_;
+    for (auto& c : candidates_) c.removed = false;
     for (std::size_t e : removed)
       for (auto& c : candidates_)
         if (c.accepted && c.edge == e) c.removed = true;

@@ -53,7 +53,7 @@ struct PoseGraphEdge {
   Pose T_from_to = Pose::Identity();
   Information6 information = Information6::Identity();
   EdgeKind kind = EdgeKind::kOdometry;
-  bool active = true;   ///< false once the optimiser's consistency check removed it
+  bool active = true;   ///< false while the last optimisation's consistency check has it removed
 };
 
 struct PoseGraph {
