@@ -263,6 +263,33 @@ TEST(KeyframeGraph, EveryEdgesCovarianceIsTheRegistrationsPlusTheFloor) {
   EXPECT_LT(smallest_unfloored_sigma_m, 0.5 * ft);
 }
 
+// A registration that gives a direction no information at all (min_information 0 keeps it so)
+// keeps none with the floor: the edge's information stays finite, zero along that direction.
+TEST(KeyframeGraph, TheFloorKeepsADirectionWithoutInformationWithoutIt) {
+  const Room room(1);
+  Walk w = walk(room, out_and_back(), 0.0);
+  const std::size_t k = 5;
+  // One sigma of 1 mm / 1 mrad on every axis but the position's x, which has nothing.
+  Information6& I = w.events[k].registration.information;
+  I = Information6::Identity() * 1e6;
+  I(3, 3) = 0.0;
+  BackendSettings s;
+  s.min_information = 0.0;
+  s.loops = false;
+  ASSERT_GT(s.edge_floor_m, 0.0);
+  Graph g = make_graph(s);
+  for (std::size_t i = 0; i < w.events.size(); ++i) g.add(w.events[i], w.features[i]);
+  bool seen = false;
+  for (const auto& e : g.graph().edges) {
+    EXPECT_TRUE(e.information.allFinite()) << e.from << " -> " << e.to;
+    if (e.kind != EdgeKind::kOdometry || e.to != k) continue;
+    seen = true;
+    EXPECT_LT(e.information.row(3).cwiseAbs().maxCoeff(), 1e-9 * e.information.norm());
+    EXPECT_GT(e.information(4, 4), 0.0);
+  }
+  EXPECT_TRUE(seen);
+}
+
 // A loop the consistency check removed is judged again at the next optimisation: the optimiser
 // sees it active again, and the candidate's verdict is the last optimisation's.
 TEST(KeyframeGraph, ALoopTheCheckRemovedIsJudgedAgainAtTheNextOptimisation) {

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include <ifs/core/error.hpp>
 #include <ifs/core/features.hpp>
@@ -189,13 +190,15 @@ class KeyframeGraph {
     I = 0.5 * (I + I.transpose());
     Eigen::SelfAdjointEigenSolver<Information6> es(I);
     const Eigen::Matrix<double, 6, 1> ev = es.eigenvalues().cwiseMax(s_.min_information);
+    const Information6 A = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
     const double fr = std::max(0.0, s_.edge_floor_deg) * EIGEN_PI / 180.0, ft = std::max(0.0, s_.edge_floor_m);
-    if (!(fr > 0.0) && !(ft > 0.0)) return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-    // The floor is a covariance: added to the registration's (rotation first), then inverted.
-    Information6 C = es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-    C.diagonal() += (Eigen::Matrix<double, 6, 1>() << fr * fr, fr * fr, fr * fr, ft * ft, ft * ft, ft * ft).finished();
-    Eigen::SelfAdjointEigenSolver<Information6> ec(0.5 * (C + C.transpose()));
-    return ec.eigenvectors() * ec.eigenvalues().cwiseInverse().asDiagonal() * ec.eigenvectors().transpose();
+    if (!(fr > 0.0) && !(ft > 0.0)) return A;
+    // The floor F is a covariance added to the registration's (rotation first):
+    // (A^-1 + F)^-1 = A (1 + F A)^-1, the transpose of (1 + A F)^-1 A. No inverse of A is taken,
+    // so a direction without information (min_information 0) keeps none.
+    const Eigen::Matrix<double, 6, 1> F = (Eigen::Matrix<double, 6, 1>() << fr * fr, fr * fr, fr * fr, ft * ft, ft * ft, ft * ft).finished();
+    const Information6 X = (Information6::Identity() + A * F.asDiagonal()).partialPivLu().solve(A);
+    return 0.5 * (X + X.transpose());
   }
 
   std::size_t add_edge(std::size_t from, std::size_t to, const RigidResult& r, EdgeKind kind) {
