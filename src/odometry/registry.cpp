@@ -26,6 +26,13 @@ ManualSelector manual_selector(const PipelineConfig& c) {
   return ManualSelector{read_keyframe_list(c.keyframes_file)};
 }
 
+// `option value: expected lo to hi` unless lo <= value <= hi.
+void require_in_range(const char* option, int value, int lo, int hi) {
+  if (value < lo || value > hi)
+    throw InvalidArgument(std::string(option) + " " + std::to_string(value) + ": expected " + std::to_string(lo) + " to " +
+                          std::to_string(hi));
+}
+
 // A dense estimator (ICP from identity) or, as `hybrid`, RANSAC refined by it.
 template <class Dense>
 EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
@@ -50,13 +57,9 @@ EstimatorParts dense_parts(const PipelineConfig& c, DenseMode mode) {
 // axis) keep the features' or the prediction's motion.
 EstimatorParts auto_parts(const PipelineConfig& c) {
   // The ranges the CLI checks too (PipelineConfig's limits).
-  if (c.max_unobserved_dof < 0 || c.max_unobserved_dof > PipelineConfig::kMaxUnobservedDofLimit)
-    throw InvalidArgument("--max-unobserved-dof " + std::to_string(c.max_unobserved_dof) + ": expected 0 to " +
-                          std::to_string(PipelineConfig::kMaxUnobservedDofLimit));
-  if (c.dense_override_dof < PipelineConfig::kDenseOverrideDofMin || c.dense_override_dof > PipelineConfig::kDenseOverrideDofMax)
-    throw InvalidArgument("--dense-override-dof " + std::to_string(c.dense_override_dof) + ": expected " +
-                          std::to_string(PipelineConfig::kDenseOverrideDofMin) + " to " +
-                          std::to_string(PipelineConfig::kDenseOverrideDofMax));
+  require_in_range("--max-unobserved-dof", c.max_unobserved_dof, 0, PipelineConfig::kMaxUnobservedDofLimit);
+  require_in_range("--dense-override-dof", c.dense_override_dof, PipelineConfig::kDenseOverrideDofMin,
+                   PipelineConfig::kDenseOverrideDofMax);
   IcpPointToPlane d;
   d.settings.cloud.max_points = c.dense_points;
   d.settings.max_degenerate_dof = c.max_unobserved_dof;
