@@ -83,3 +83,6 @@ if(IFS_TURBOJPEG_FOUND AND IFS_SPNG_FOUND)
 else()
   message(STATUS "ifs: ifs_bench_decode not built (needs libturbojpeg0-dev and libspng-dev)")
 endif()
+
+# The TSDF model's integration and extraction on 7-Scenes frames, by thread count (a plain program).
+ifs_add_bench_program(tsdf ifs::odometry)

@@ -25,7 +25,8 @@
 //     adapting. Colour: voxels with |sdf| < truncation average the colour pixel seen along the
 //     voxel's ray (Frame::depth_to_color_pixel) with the same weights tapered by
 //     1 - |sdf| / truncation (a voxel's colour comes mostly from the views that see it on the
-//     surface, not from rays grazing past a silhouette).
+//     surface, not from rays grazing past a silhouette). The update is computed in single
+//     precision (the block's origin in the camera frame in double).
 //
 // Only the blocks the frame's truncation band touches are updated: free space far in front of a
 // surface is not carved (a moved object leaves its old surface until it is seen again near it).
@@ -160,6 +161,7 @@ class TsdfVolume {
   explicit TsdfVolume(const TsdfSettings& settings) : s_(settings) {
     s_.validate();
     n_ = s_.block_size;
+    sigma_min_depth_ = s_.noise.axial_sigma_m(s_.min_depth_m);
   }
 
   const TsdfSettings& settings() const noexcept { return s_; }
@@ -207,8 +209,9 @@ class TsdfVolume {
         inv_depth_[std::size_t(v) * std::size_t(W) + std::size_t(u)] = 1.0f / d;
       }
 
+    const std::size_t threads = std::min<std::size_t>(resolve_threads(s_.threads), 16);
     // 1. Allocation along the truncation band of every allocation_stride-th pixel.
-    const std::vector<BlockKey> touched = touched_blocks(K, T_world_camera);
+    const std::vector<BlockKey> touched = touched_blocks(K, T_world_camera, threads);
 
     // 2. Projective update of every voxel of the touched blocks. The camera-frame position of
     // voxel (i, j, k) of a block is its origin's plus i, j, k steps along the voxel axes.
@@ -221,47 +224,44 @@ class TsdfVolume {
     std::vector<Block*> targets;
     targets.reserve(touched.size());
     for (const BlockKey& key : touched) targets.push_back(&blocks_[key]);
+    // In single precision: a voxel's camera-frame position, pixel and depth need no more (at
+    // 10 m a float resolves 1 micrometre, a pixel 1/1000 of itself).
+    const Eigen::Matrix3f stepf = step.cast<float>();
+    const float truncf = float(trunc), inv_truncf = float(inv_trunc);
+    const float fx = float(K.fx), fy = float(K.fy), cx = float(K.cx), cy = float(K.cy);
+    const float umax = float(W - 1), vmax = float(H - 1);
     auto update = [&](std::size_t b) {
       const BlockKey& key = touched[b];
       Block& block = *targets[b];
-      const Eigen::Vector3d origin =
-          R_cw * (Eigen::Vector3d(double(key.x), double(key.y), double(key.z)) * (n_ * s_.voxel_m)) + t_cw;
+      const Eigen::Vector3f origin =
+          (R_cw * (Eigen::Vector3d(double(key.x), double(key.y), double(key.z)) * (n_ * s_.voxel_m)) + t_cw).cast<float>();
       for (int k = 0; k < n_; ++k)
         for (int j = 0; j < n_; ++j) {
-          const Eigen::Vector3d row = origin + step.col(1) * j + step.col(2) * k;
+          const Eigen::Vector3f row = origin + stepf.col(1) * float(j) + stepf.col(2) * float(k);
           Voxel* vrow = &block[local_index(0, j, k)];
           for (int i = 0; i < n_; ++i) {
-            const Eigen::Vector3d pc = row + step.col(0) * i;
-            if (!(pc.z() > 0.0)) continue;
-            const double iz = 1.0 / pc.z();
-            const double u = K.fx * pc.x() * iz + K.cx, v = K.fy * pc.y() * iz + K.cy;
-            if (!K.contains(u, v)) continue;
-            const double d = sample_depth(u, v, W, H);
-            if (!(d > 0.0)) continue;
-            const double sdf = d - pc.z();
-            if (sdf < -trunc) continue;
-            const float tsdf = float(std::min(1.0, sdf * inv_trunc));
+            const Eigen::Vector3f pc = row + stepf.col(0) * float(i);
+            if (!(pc.z() > 0.0f)) continue;
+            const float iz = 1.0f / pc.z();
+            const float u = fx * pc.x() * iz + cx, v = fy * pc.y() * iz + cy;
+            if (!(u >= 0.0f && v >= 0.0f && u <= umax && v <= vmax)) continue;
+            const float d = sample_depth(u, v, W, H);
+            if (!(d > 0.0f)) continue;
+            const float sdf = d - pc.z();
+            if (sdf < -truncf) continue;
+            const float tsdf = std::min(1.0f, sdf * inv_truncf);
             Voxel& vx = vrow[i];
             const float wf = weight(d);
             vx.tsdf = (vx.tsdf * vx.weight + tsdf * wf) / (vx.weight + wf);
             vx.weight = std::min(vx.weight + wf, s_.max_weight);
             // Colour from the observations that see the voxel near the surface, tapered.
-            if (use_color && sdf < trunc) add_color(frame, u, v, wf * float(1.0 - std::abs(sdf) * inv_trunc), vx);
+            if (use_color && sdf < truncf) add_color(frame, u, v, wf * (1.0f - std::abs(sdf) * inv_truncf), vx);
           }
         }
     };
-    const std::size_t threads =
-        std::min<std::size_t>(resolve_threads(s_.threads), 16);
-    if (threads == 1 || targets.size() < 64) {
-      for (std::size_t b = 0; b < targets.size(); ++b) update(b);
-      return;
-    }
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        for (std::size_t b = t; b < targets.size(); b += threads) update(b);
-      });
-    for (auto& th : pool) th.join();
+    in_parallel(targets.size() < 64 ? 1 : threads, [&](std::size_t t, std::size_t n) {
+      for (std::size_t b = t; b < targets.size(); b += n) update(b);
+    });
   }
 
   /// The zero crossing as a triangle mesh (see the file comment). Deterministic.
@@ -319,17 +319,46 @@ class TsdfVolume {
     return (std::size_t(k) * std::size_t(n_) + std::size_t(j)) * std::size_t(n_) + std::size_t(i);
   }
 
+  /// Runs body(t, n) for t in [0, n) on n threads (n = 1: here).
+  template <class Body>
+  static void in_parallel(std::size_t n, Body&& body) {
+    if (n <= 1) return body(std::size_t{0}, std::size_t{1});
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < n; ++t) pool.emplace_back([&body, t, n] { body(t, n); });
+    body(std::size_t{0}, n);
+    for (auto& th : pool) th.join();
+  }
+
   /// The keys of the blocks crossed by the truncation band of the sampled pixels, allocated, in
-  /// first-touch order.
-  std::vector<BlockKey> touched_blocks(const PinholeIntrinsics& K, const Pose& T_world_camera) {
+  /// key order. The rows of samples are split among `threads`.
+  std::vector<BlockKey> touched_blocks(const PinholeIntrinsics& K, const Pose& T_world_camera, std::size_t threads) {
+    const int stride = s_.allocation_stride;
+    const int rows = (K.height + stride - 1) / stride;
+    std::vector<std::vector<BlockKey>> found(std::max<std::size_t>(1, std::min<std::size_t>(threads, std::size_t(rows))));
+    in_parallel(found.size(), [&](std::size_t t, std::size_t n) {
+      touched_rows(K, T_world_camera, int(t), int(n), found[t]);
+    });
+    std::vector<BlockKey> out = std::move(found[0]);
+    for (std::size_t t = 1; t < found.size(); ++t) out.insert(out.end(), found[t].begin(), found[t].end());
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    for (const BlockKey& key : out) {
+      Block& b = blocks_[key];
+      if (b.empty()) b.resize(std::size_t(n_) * n_ * n_);
+    }
+    return out;
+  }
+
+  /// The blocks of touched_blocks() seen from rows first, first + step, ... of the samples, each once.
+  void touched_rows(const PinholeIntrinsics& K, const Pose& T_world_camera, int first, int step,
+                    std::vector<BlockKey>& out) const {
     std::unordered_set<BlockKey, BlockKeyHash> seen;
-    std::vector<BlockKey> out;
     const double block_m = s_.voxel_m * n_;
     const double inv_voxel = 1.0 / s_.voxel_m;
     const Eigen::Matrix3d& R = T_world_camera.linear();
     const Eigen::Vector3d& t = T_world_camera.translation();
     const int stride = s_.allocation_stride;
-    for (int v = 0; v < K.height; v += stride)
+    for (int v = first * stride; v < K.height; v += step * stride)
       for (int u = 0; u < K.width; u += stride) {
         const double d = depth_[std::size_t(v) * std::size_t(K.width) + std::size_t(u)];
         if (!(d > 0.0)) continue;
@@ -348,37 +377,32 @@ class TsdfVolume {
           if (seen.insert(key).second) out.push_back(key);
         }
       }
-    for (const BlockKey& key : out) {
-      Block& b = blocks_[key];
-      if (b.empty()) b.resize(std::size_t(n_) * n_ * n_);
-    }
-    return out;
   }
 
   /// The weight of an observation at depth d: (sigma(min_depth) / sigma(d))^2, or 1.
   float weight(double d) const {
     if (!s_.noise_weighting) return 1.0f;
-    const double r = s_.noise.axial_sigma_m(s_.min_depth_m) / s_.noise.axial_sigma_m(d);
+    const double r = sigma_min_depth_ / s_.noise.axial_sigma_m(d);
     return float(r * r);
   }
 
   /// The depth at continuous pixel (u, v): bilinear in inverse depth when the four neighbours
   /// are valid and agree within one truncation, else the nearest pixel's; 0 when invalid.
-  double sample_depth(double u, double v, int W, int H) const {
+  float sample_depth(float u, float v, int W, int H) const {
     if (W >= 2 && H >= 2) {
       const int u0 = std::min(int(u), W - 2), v0 = std::min(int(v), H - 2);
-      const double a = u - u0, b = v - v0;
+      const float a = u - float(u0), b = v - float(v0);
       const float* r0 = &inv_depth_[std::size_t(v0) * std::size_t(W) + std::size_t(u0)];
       const float* r1 = r0 + W;
-      const double i00 = r0[0], i10 = r0[1], i01 = r1[0], i11 = r1[1];
-      const double lo = std::min(std::min(i00, i10), std::min(i01, i11));
-      if (lo > 0.0) {
-        const double hi = std::max(std::max(i00, i10), std::max(i01, i11));
-        if (hi - lo < s_.truncation_m * hi * lo)  // 1 / lo - 1 / hi < truncation
-          return 1.0 / ((1 - b) * ((1 - a) * i00 + a * i10) + b * ((1 - a) * i01 + a * i11));
+      const float i00 = r0[0], i10 = r0[1], i01 = r1[0], i11 = r1[1];
+      const float lo = std::min(std::min(i00, i10), std::min(i01, i11));
+      if (lo > 0.0f) {
+        const float hi = std::max(std::max(i00, i10), std::max(i01, i11));
+        if (hi - lo < float(s_.truncation_m) * hi * lo)  // 1 / lo - 1 / hi < truncation
+          return 1.0f / ((1 - b) * ((1 - a) * i00 + a * i10) + b * ((1 - a) * i01 + a * i11));
       }
     }
-    const int un = std::min(int(u + 0.5), W - 1), vn = std::min(int(v + 0.5), H - 1);
+    const int un = std::min(int(u + 0.5f), W - 1), vn = std::min(int(v + 0.5f), H - 1);
     return depth_[std::size_t(vn) * std::size_t(W) + std::size_t(un)];
   }
 
@@ -504,6 +528,7 @@ class TsdfVolume {
   TsdfSettings s_;
   int n_ = 8;
   std::unordered_map<BlockKey, Block, BlockKeyHash> blocks_;
+  double sigma_min_depth_ = 0.0;  ///< noise.axial_sigma_m(min_depth_m), for weight()
   std::vector<float> depth_;      ///< scratch: the current frame's depth [m], 0 invalid
   std::vector<float> inv_depth_;  ///< scratch: its inverse [1/m], 0 invalid
 };
