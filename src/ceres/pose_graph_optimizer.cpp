@@ -119,7 +119,12 @@ ceres::Solver::Options solver_options(const PoseGraphOptions& o, std::string& so
   s.parameter_tolerance = 1e-10;
   s.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver_name = "DENSE_NORMAL_CHOLESKY";
-  for (const auto lib : {ceres::SUITE_SPARSE, ceres::EIGEN_SPARSE, ceres::CX_SPARSE, ceres::ACCELERATE_SPARSE}) {
+  // Eigen's simplicial Cholesky first: a pose graph's normal equations are small and very sparse
+  // (6 x 6 blocks, a handful per node), where CHOLMOD's supernodal set-up costs more than the
+  // factorisation. 7scenes-seq (80 keyframes, 36 optimisations): 0.65 s against SuiteSparse's
+  // 0.95 s, the same trajectory file; the sequence played 3 times (230 keyframes, 372 calls):
+  // 52.8 s against 70.2 s (BENCHMARK.md).
+  for (const auto lib : {ceres::EIGEN_SPARSE, ceres::SUITE_SPARSE, ceres::CX_SPARSE, ceres::ACCELERATE_SPARSE}) {
     if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(lib)) {
       s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
       s.sparse_linear_algebra_library_type = lib;
