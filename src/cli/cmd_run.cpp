@@ -369,6 +369,11 @@ void add_run(CLI::App& app, bool dry) {
   cmd->add_option("--loop-every", be.loop_every, "Look for loops at every K-th keyframe (the seed: 40)")
       ->capture_default_str()
       ->check(whole(1, 1e6));
+  cmd->add_option("--optimize-every", be.optimize_every,
+                  "After loops, optimise the graph at most every K keyframes (finish() optimises what waits; 1: after every "
+                  "keyframe that closed a loop)")
+      ->capture_default_str()
+      ->check(whole(1, 1e6));
   cmd->add_option("--local-edges", be.local_edges, "Registrations to the previous K keyframes (besides the odometry step)")
       ->capture_default_str()
       ->check(whole(0, 100));

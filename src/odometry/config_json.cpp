@@ -76,6 +76,7 @@ std::string config_to_json(const PipelineConfig& c) {
                             {"backend_optimize", c.backend.optimize},
                             {"backend_local_edges", c.backend.local_edges},
                             {"loop_every", c.backend.loop_every},
+                            {"backend_optimize_every", c.backend.optimize_every},
                             {"loop_min_inliers", c.backend.verify.min_inliers},
                             {"loop_max_refine_deg", c.backend.verify.max_refine_deg},
                             {"backend_edge_floor_m", c.backend.edge_floor_m},

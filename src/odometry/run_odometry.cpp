@@ -3,6 +3,7 @@
 // run_odometry: every frame of a source through make_pipeline(config), then the mapping
 // back-end (config.backend), the map and the full matrix.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -281,6 +282,16 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
     p.parallel = [&registrations](std::size_t n, const std::function<void(std::size_t)>& body) {
       parallel_for(registrations, n, body);
     };
+  // Once the stream has ended the front-end's threads are idle: the back-end, still busy with the
+  // keyframes it has queued, registers each keyframe's local edges, and its candidates `threads`
+  // at a time, on them (the same results as in turn).
+  std::atomic<bool> stream_ended{false};
+  if (graph && threads > 1)
+    graph->set_parallel([&](std::size_t n, const std::function<void(std::size_t)>& body) {
+      if (!stream_ended.load(std::memory_order_acquire)) return false;
+      parallel_for(registrations, n, body);
+      return true;
+    }, threads);
   const std::size_t max_ahead = threads > 1 ? 2 * std::size_t(threads) + 2 : 1;
   bool more = true;
   auto fill = [&] {
@@ -331,6 +342,7 @@ OdometryRun run_odometry(FrameSource& src, const PipelineConfig& config, const O
   p.parallel = {};  // (the pool goes before the pipeline)
   if (graph) {
     const auto t0 = Clock::now();
+    stream_ended.store(true, std::memory_order_release);  // (the pool is the back-end's from here)
     backend_worker->finish();
     graph->finish();
     BackendRun& b = *rec.backend;

@@ -7,10 +7,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include <ifs/mapping/appearance_index.hpp>
@@ -149,7 +152,7 @@ TEST(AppearanceIndex, FindsTheKeyframeThatSeesTheSameLandmarks) {
   for (const auto& [id, score] : index.query(q.descriptors, 13, [](std::size_t id) { return id == 5; })) EXPECT_NE(id, 5u);
 }
 
-TEST(AppearanceIndex, IsDeterministicAndRejectsMixedDescriptors) {
+TEST(AppearanceIndex, IsDeterministicAndRejectsMixedDescriptorsAndRepeatedKeyframes) {
   const Room room(1);
   const std::vector<Pose> t = out_and_back();
   AppearanceIndex a, b;
@@ -162,6 +165,7 @@ TEST(AppearanceIndex, IsDeterministicAndRejectsMixedDescriptors) {
   f.cols = 4;
   f.floats = {1, 2, 3, 4};
   EXPECT_THROW(a.add(11, f), InvalidArgument);
+  EXPECT_THROW(a.add(3, q), InvalidArgument);  // keyframe 3 is in the index
   AppearanceSettings bad;
   bad.tables = 0;
   EXPECT_THROW(AppearanceIndex{bad}, InvalidArgument);
@@ -318,7 +322,7 @@ TEST(KeyframeGraph, ALoopTheCheckRemovedIsJudgedAgainAtTheNextOptimisation) {
     if (calls == 1 && up.optimized)
       for (const auto& c : g.candidates()) removed_after_first = removed_after_first || (c.accepted && c.removed);
   }
-  ASSERT_TRUE(g.finish());
+  g.finish();  // (unless the last add() optimised)
   ASSERT_GE(calls, 2u);
   EXPECT_GT(removed_first, 0u);
   EXPECT_EQ(removed_reported, removed_first);
@@ -397,6 +401,112 @@ TEST(KeyframeGraph, AnUnconfirmedLoopIsRejected) {
       EXPECT_NE(c.reason.find("not confirmed"), std::string::npos) << c.reason;
     }
   EXPECT_TRUE(seen);
+}
+
+// With a parallel hook that always has threads, a keyframe's local edges and its loop and join
+// candidates (three at a time, so some after the accepted one needlessly) are registered
+// concurrently: the graph, its poses and every candidate's record are the same bits as in turn.
+// optimize_every: after accepted loops the graph waits until optimize_every keyframes have come
+// since the last optimisation; finish() optimises what waits, and nothing when the last add()
+// optimised. Every optimisation sees every loop accepted before it.
+TEST(KeyframeGraph, OptimisesAfterLoopsAtMostEveryOptimizeEveryKeyframes) {
+  const Room room(1);
+  const Walk w = walk(room, out_and_back(), 0.3);
+  for (const std::size_t every : {1u, 3u}) {
+    BackendSettings s;
+    s.optimize_every = every;
+    std::size_t calls = 0, loops_at_last_call = 0;
+    Graph g = make_graph(s, [&](PoseGraph& pg) {
+      ++calls;
+      loops_at_last_call = 0;
+      for (const auto& e : pg.edges) loops_at_last_call += e.kind == EdgeKind::kLoop ? 1 : 0;
+      return std::vector<std::size_t>{};
+    });
+    std::vector<std::size_t> optimised_at;
+    std::size_t accepted = 0, with_loops = 0, first_loop = w.events.size();
+    for (std::size_t i = 0; i < w.events.size(); ++i) {
+      const GraphUpdate up = g.add(w.events[i], w.features[i]);
+      accepted += up.loops_accepted;
+      with_loops += up.loops_accepted > 0 ? 1 : 0;
+      if (up.loops_accepted > 0) first_loop = std::min(first_loop, i);
+      if (up.optimized) optimised_at.push_back(i);
+    }
+    ASSERT_GE(accepted, 3u) << every;  // loops on most keyframes of the way back
+    ASSERT_FALSE(optimised_at.empty()) << every;
+    EXPECT_GE(optimised_at.front(), first_loop) << every;
+    for (std::size_t k = 1; k < optimised_at.size(); ++k) EXPECT_GE(optimised_at[k] - optimised_at[k - 1], every) << every;
+    const bool last_optimised = optimised_at.back() + 1 == w.events.size();
+    EXPECT_EQ(g.finish(), !last_optimised) << every;
+    EXPECT_EQ(loops_at_last_call, accepted) << every;  // the last optimisation saw them all
+    EXPECT_EQ(calls, optimised_at.size() + (last_optimised ? 0 : 1)) << every;
+    // 1: after every keyframe that closed a loop; 3: fewer.
+    if (every == 1) {
+      EXPECT_EQ(optimised_at.size(), with_loops);
+    } else {
+      EXPECT_LT(optimised_at.size(), with_loops);
+    }
+  }
+}
+
+TEST(KeyframeGraph, ConcurrentRegistrationsGiveTheSameGraphAsInTurn) {
+  const Room room(1);
+  const std::vector<Pose> t = out_and_back();
+  // A loop walk, then a break and a second segment to re-join (as in RejoinsABrokenSegmentWhereItWas).
+  const Walk a = walk(room, std::vector<Pose>(t.begin(), t.begin() + 16), 0.3);
+  const Walk b = walk(room, std::vector<Pose>(t.begin() + 16, t.end()), 0.3, 160, 1, a.events.back().T_world_camera);
+  std::atomic<std::size_t> concurrent_calls{0};
+  const auto run = [&](bool parallel) {
+    Graph g = make_graph(BackendSettings{});
+    if (parallel)
+      g.set_parallel([&](std::size_t n, const std::function<void(std::size_t)>& body) {
+        std::vector<std::thread> pool;
+        for (std::size_t i = 0; i < n; ++i) pool.emplace_back([&body, i] { body(i); });
+        for (auto& th : pool) th.join();
+        ++concurrent_calls;
+        return true;
+      }, 3);
+    for (std::size_t i = 0; i < a.events.size(); ++i) g.add(a.events[i], a.features[i]);
+    for (std::size_t i = 0; i < b.events.size(); ++i) g.add(b.events[i], b.features[i]);
+    g.finish();
+    return g;
+  };
+  const Graph seq = run(false), par = run(true);
+  EXPECT_GT(concurrent_calls.load(), a.events.size());  // local edges of (almost) every keyframe, and candidates
+  ASSERT_EQ(seq.graph().nodes.size(), par.graph().nodes.size());
+  for (std::size_t i = 0; i < seq.graph().nodes.size(); ++i)
+    EXPECT_TRUE(seq.graph().nodes[i].T_world_camera.matrix() == par.graph().nodes[i].T_world_camera.matrix()) << i;
+  ASSERT_EQ(seq.graph().edges.size(), par.graph().edges.size());
+  std::size_t loops = 0, joins = 0;
+  for (std::size_t i = 0; i < seq.graph().edges.size(); ++i) {
+    const PoseGraphEdge &x = seq.graph().edges[i], &y = par.graph().edges[i];
+    EXPECT_EQ(x.from, y.from);
+    EXPECT_EQ(x.to, y.to);
+    EXPECT_EQ(x.kind, y.kind);
+    EXPECT_TRUE(x.T_from_to.matrix() == y.T_from_to.matrix()) << i;
+    EXPECT_TRUE(x.information == y.information) << i;
+    loops += x.kind == EdgeKind::kLoop ? 1 : 0;
+    joins += x.kind == EdgeKind::kJoin ? 1 : 0;
+  }
+  EXPECT_GT(loops, 0u);  // both kinds of candidate were verified concurrently
+  EXPECT_EQ(joins, 1u);
+  ASSERT_EQ(seq.candidates().size(), par.candidates().size());
+  std::size_t after_the_loop = 0;
+  for (std::size_t i = 0; i < seq.candidates().size(); ++i) {
+    const LoopCandidate &x = seq.candidates()[i], &y = par.candidates()[i];
+    EXPECT_EQ(x.from_frame_index, y.from_frame_index);
+    EXPECT_EQ(x.to_frame_index, y.to_frame_index);
+    EXPECT_EQ(x.source, y.source);
+    EXPECT_EQ(x.score, y.score);
+    EXPECT_EQ(x.inliers, y.inliers);
+    EXPECT_EQ(x.overlap, y.overlap);
+    EXPECT_EQ(x.accepted, y.accepted);
+    EXPECT_EQ(x.reason, y.reason);
+    EXPECT_EQ(x.join, y.join);
+    EXPECT_EQ(x.removed, y.removed);
+    EXPECT_EQ(x.edge, y.edge);
+    after_the_loop += x.reason == "the keyframe has its loop" ? 1 : 0;
+  }
+  EXPECT_GT(after_the_loop, 0u);  // candidates after a loop, where results computed ahead are dropped
 }
 
 TEST(KeyframeGraph, RejectsBadInput) {

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -36,8 +37,11 @@ class AppearanceIndex {
   }
 
   /// Adds keyframe `id`'s descriptors (copied). The first call fixes the descriptor kind and width.
+  /// Throws InvalidArgument for an id added before.
   void add(std::size_t id, const Descriptors& d) {
     if (d.empty()) return;
+    for (const Stored& st : stored_)
+      if (st.id == id) throw InvalidArgument("AppearanceIndex: keyframe " + std::to_string(id) + " was added before");
     prepare(d);
     const std::uint32_t slot = std::uint32_t(stored_.size());
     stored_.push_back({id, d});
@@ -51,27 +55,31 @@ class AppearanceIndex {
   std::vector<std::pair<std::size_t, double>> query(const Descriptors& d, std::size_t k, Exclude&& exclude) const {
     std::vector<std::pair<std::size_t, double>> out;
     if (d.empty() || !prepared_ || d.kind != kind_ || d.cols != cols_) return out;
-    std::unordered_map<std::size_t, int> votes;
-    std::vector<std::size_t> voted;
+    // Votes and exclusions by slot (a keyframe's place in stored_): exclude() is asked once per
+    // keyframe that shares a bucket, not once per vote.
+    std::vector<int> votes(stored_.size(), 0);
+    std::vector<signed char> excluded(stored_.size(), -1);
+    std::vector<std::uint32_t> voted;
     for (int r = 0; r < d.rows; ++r) {
       voted.clear();
       for (int t = 0; t < s_.tables; ++t) {
         const auto& table = tables_[std::size_t(t)];
         const auto it = table.find(key(d, r, t));
         if (it == table.end()) continue;
-        for (const Entry& e : it->second) {
-          const Stored& st = stored_[e.slot];
-          if (similar(d, r, st.descriptors, int(e.row))) voted.push_back(st.id);
-        }
+        for (const Entry& e : it->second)
+          if (similar(d, r, stored_[e.slot].descriptors, int(e.row))) voted.push_back(e.slot);
       }
       std::sort(voted.begin(), voted.end());
       voted.erase(std::unique(voted.begin(), voted.end()), voted.end());
       // A descriptor that matches in many keyframes (a plain wall's) says nothing about where one is.
       if (voted.size() > s_.max_bucket_keyframes) continue;
-      for (std::size_t id : voted)
-        if (!exclude(id)) ++votes[id];
+      for (const std::uint32_t slot : voted) {
+        if (excluded[slot] < 0) excluded[slot] = exclude(stored_[slot].id) ? 1 : 0;
+        if (!excluded[slot]) ++votes[slot];
+      }
     }
-    for (const auto& [id, v] : votes) out.emplace_back(id, double(v) / double(d.rows));
+    for (std::size_t slot = 0; slot < votes.size(); ++slot)
+      if (votes[slot] > 0) out.emplace_back(stored_[slot].id, double(votes[slot]) / double(d.rows));
     std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
       return a.second != b.second ? a.second > b.second : a.first < b.first;
     });

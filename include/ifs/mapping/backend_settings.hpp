@@ -80,6 +80,17 @@ struct BackendSettings {
   bool rejoin = true;
   std::size_t rejoin_last = 6;
   bool optimize = true;
+  /// The graph is optimised after a keyframe that accepted a loop or a join, but after a loop
+  /// only once `optimize_every` keyframes have been added since the last optimisation: a
+  /// revisit, where every keyframe closes a loop, waits for up to optimize_every - 1 keyframes
+  /// and optimises once for their loops together (1: after every such keyframe). finish()
+  /// optimises whatever is still waiting. On 7-Scenes frames 0-499 (the tuning half) 1 to 4 give
+  /// the same ATE (0.0255 m) and the same 8 kept loops, with 9, 6, 5 and 5 optimisations; frames
+  /// 500-999, the whole sequence and the strides confirm it (the same ATE to 0.1 mm for 1 to 4;
+  /// the whole sequence 36, 21, 15 and 13 optimisations). 2, not 4: at 3 and 4 the whole
+  /// sequence's mesh no longer registers to the ground truth's within `ifs eval mesh --refine`'s
+  /// 100 iterations (the same Chamfer, 1.70 cm); at 1 and 2 it does in 10.
+  std::size_t optimize_every = 2;
   /// Directions a registration leaves unobserved keep a weak constraint (information at least
   /// this on every axis: one sigma of 1 m or 1 rad) so that the graph stays solvable.
   double min_information = 1.0;

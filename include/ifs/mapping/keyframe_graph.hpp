@@ -69,10 +69,23 @@ class KeyframeGraph {
   using RegisterDense = std::function<RigidResult(const Features& origin, const Features& candidate, const Pose& initial)>;
   /// Optimises the graph's node poses in place; returns the edges it deactivated.
   using Optimize = std::function<std::vector<std::size_t>(PoseGraph&)>;
+  /// Runs body(0), ..., body(n - 1), concurrently, and returns true; or runs nothing and returns
+  /// false (no threads to spare now: the graph then works in turn). The registrations are then
+  /// called from several threads at once, and must be safe to.
+  using Parallel = std::function<bool(std::size_t n, const std::function<void(std::size_t)>& body)>;
 
   KeyframeGraph(BackendSettings s, RegisterFeatures reg, RegisterDense dense, Optimize opt)
       : s_(std::move(s)), reg_(std::move(reg)), dense_(std::move(dense)), opt_(std::move(opt)), index_(s_.appearance) {
     if (!reg_) throw InvalidArgument("KeyframeGraph: a feature registration is needed");
+  }
+
+  /// Lets the graph run the registrations of one keyframe concurrently where `parallel` has
+  /// threads to spare: its local edges, and its loop and join candidates `width` at a time (a
+  /// candidate after the keyframe's accepted loops, or after the accepted join, may then be
+  /// verified needlessly: its result is dropped). The output is the same bits either way.
+  void set_parallel(Parallel parallel, std::size_t width) {
+    parallel_ = std::move(parallel);
+    parallel_width_ = std::max<std::size_t>(1, width);
   }
 
   /// Adds a keyframe as the front-end emitted it, with its features (kept while the graph lives).
@@ -113,16 +126,19 @@ class KeyframeGraph {
       changed = accepted > 0;
     }
     index_.add(id, kf_[id].features->descriptors);
-    if (changed && s_.optimize && opt_) {
+    waiting_ = waiting_ || changed;
+    ++since_optimize_;
+    if (waiting_ && s_.optimize && opt_ && (up.joined || since_optimize_ >= std::max<std::size_t>(1, s_.optimize_every))) {
       up.edges_removed = optimize();
       up.optimized = true;
     }
     return up;
   }
 
-  /// Final optimisation (after the last keyframe). Returns whether it ran.
+  /// Final optimisation (after the last keyframe), unless the last keyframe's add() optimised.
+  /// Returns whether it ran.
   bool finish() {
-    if (!s_.optimize || !opt_ || graph_.edges.empty()) return false;
+    if (!s_.optimize || !opt_ || graph_.edges.empty() || (optimizations_ > 0 && since_optimize_ == 0)) return false;
     optimize();
     return true;
   }
@@ -216,17 +232,76 @@ class KeyframeGraph {
     return graph_.nodes[from].T_world_camera.inverse() * graph_.nodes[to].T_world_camera;
   }
 
+  // Runs body(0..n-1): concurrently where parallel_ can, else in turn.
+  void for_each_index(std::size_t n, const std::function<void(std::size_t)>& body) const {
+    if (n > 1 && parallel_ && parallel_(n, body)) return;
+    for (std::size_t i = 0; i < n; ++i) body(i);
+  }
+
+  // The verification of a keyframe's candidates (`targets`, in order): each when verified()
+  // asks, or, where parallel_ has threads to spare now, that one and the next parallel_width_ - 1
+  // at once. Each candidate's verify() reads only what no earlier candidate's acceptance changes,
+  // so a result computed ahead is the one verify() would give in turn; those after the
+  // keyframe's last accepted loop (or the accepted join) are dropped.
+  struct Verifications {
+    std::size_t id = 0;
+    bool join = false;
+    const std::vector<std::pair<std::size_t, std::string>>* targets = nullptr;
+    const std::vector<double>* scores = nullptr;
+    std::vector<LoopCandidate> c;
+    std::vector<RigidResult> r;
+    std::vector<char> ok, done;
+  };
+  Verifications verifications(std::size_t id, const std::vector<std::pair<std::size_t, std::string>>& targets,
+                              const std::vector<double>& scores, bool join) const {
+    Verifications v;
+    v.id = id;
+    v.join = join;
+    v.targets = &targets;
+    v.scores = &scores;
+    v.c.resize(targets.size());
+    v.r.resize(targets.size());
+    v.ok.assign(targets.size(), 0);
+    v.done.assign(targets.size(), 0);
+    return v;
+  }
+  // Candidate t's verification, into c and r.
+  bool verified(Verifications& v, std::size_t t, LoopCandidate& c, RigidResult& r) const {
+    const auto& targets = *v.targets;
+    const auto run = [&](std::size_t i) { v.ok[i] = verify(targets[i].first, v.id, v.c[i], v.r[i]) ? 1 : 0; };
+    if (!v.done[t]) {
+      const std::size_t end = std::min(targets.size(), t + std::max<std::size_t>(1, parallel_width_));
+      for (std::size_t i = t; i < end; ++i) {
+        v.c[i] = candidate(v.id, targets[i].first, targets[i].second, (*v.scores)[i]);
+        v.c[i].join = v.join;
+      }
+      if (end - t > 1 && parallel_ && parallel_(end - t, [&](std::size_t k) { run(t + k); })) {
+        std::fill(v.done.begin() + std::ptrdiff_t(t), v.done.begin() + std::ptrdiff_t(end), 1);
+      } else {
+        run(t);
+        v.done[t] = 1;
+      }
+    }
+    c = std::move(v.c[t]);
+    r = std::move(v.r[t]);
+    return v.ok[t] != 0;
+  }
+
   void add_local_edges(std::size_t id, std::size_t ref) {
-    std::size_t added = 0;
-    for (std::size_t j = id; j-- > 0 && added < s_.local_edges;) {
+    std::vector<std::size_t> js;
+    for (std::size_t j = id; j-- > 0 && js.size() < s_.local_edges;) {
       if (j == ref || segment_of(j) != segment_of(id)) continue;
       if (find(j) != find(id)) continue;
-      ++added;
-      RigidResult r = reg_(*kf_[j].features, *kf_[id].features);
+      js.push_back(j);
+    }
+    std::vector<RigidResult> rs(js.size());
+    for_each_index(js.size(), [&](std::size_t t) { rs[t] = reg_(*kf_[js[t]].features, *kf_[id].features); });
+    for (std::size_t t = 0; t < js.size(); ++t) {
+      const RigidResult& r = rs[t];
       if (!r.valid) continue;
-      const PoseDifference d = pose_difference(relative(j, id), r.T_origin_candidate);
+      const PoseDifference d = pose_difference(relative(js[t], id), r.T_origin_candidate);
       if (d.translation_m > s_.local_max_m || d.rotation_deg > s_.local_max_deg) continue;
-      add_edge(j, id, r, EdgeKind::kLocal);
+      add_edge(js[t], id, r, EdgeKind::kLocal);
     }
   }
 
@@ -354,12 +429,14 @@ class KeyframeGraph {
       targets.emplace_back(j, "rejoin-appearance");
       scores.push_back(score);
     }
+    // Only the accepted join changes the graph, and the search ends there.
+    Verifications v = verifications(id, targets, scores, true);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       const std::size_t j = targets[t].first;
       LoopCandidate c = candidate(id, j, targets[t].second, scores[t]);
       c.join = true;
       RigidResult r;
-      if (verify(j, id, c, r)) {
+      if (verified(v, t, c, r)) {
         // Move the query's piece rigidly so that the join holds, then tie it in.
         const Pose correction = graph_.nodes[j].T_world_camera * r.T_origin_candidate * graph_.nodes[id].T_world_camera.inverse();
         const std::size_t old_root = find(id);
@@ -405,6 +482,8 @@ class KeyframeGraph {
       targets.emplace_back(j, "appearance");
       scores.push_back(score);
     }
+    // Accepting a loop adds an edge, which verify() does not read.
+    Verifications v = verifications(id, targets, scores, false);
     std::size_t accepted = 0;
     for (std::size_t t = 0; t < targets.size(); ++t) {
       const std::size_t j = targets[t].first;
@@ -412,7 +491,7 @@ class KeyframeGraph {
       RigidResult r;
       if (accepted >= s_.max_loops_per_keyframe) {
         c.reason = "the keyframe has its loop";
-      } else if (verify(j, id, c, r)) {
+      } else if (verified(v, t, c, r)) {
         c.accepted = true;
         c.edge = add_edge(j, id, r, EdgeKind::kLoop);
         ++accepted;
@@ -430,6 +509,8 @@ class KeyframeGraph {
       if (e.kind == EdgeKind::kLoop || e.kind == EdgeKind::kJoin) e.active = true;
     const std::vector<std::size_t> removed = opt_(graph_);
     ++optimizations_;
+    waiting_ = false;
+    since_optimize_ = 0;
     for (auto& c : candidates_) c.removed = false;
     for (std::size_t e : removed)
       for (auto& c : candidates_)
@@ -441,12 +522,16 @@ class KeyframeGraph {
   RegisterFeatures reg_;
   RegisterDense dense_;
   Optimize opt_;
+  Parallel parallel_;
+  std::size_t parallel_width_ = 1;
   AppearanceIndex index_;
   PoseGraph graph_;
   std::vector<Keyframe> kf_;
   std::vector<std::size_t> piece_;
   std::vector<LoopCandidate> candidates_;
   std::size_t since_loop_check_ = 0;
+  std::size_t since_optimize_ = 0;  ///< keyframes added since the last optimisation
+  bool waiting_ = false;            ///< loops or joins accepted since the last optimisation
   std::size_t optimizations_ = 0;
 };
 
