@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -514,6 +515,28 @@ TEST(KeyframeGraph, RejectsBadInput) {
   KeyframeEvent k;
   EXPECT_THROW(g.add(k, nullptr), InvalidArgument);
   EXPECT_THROW(Graph(BackendSettings{}, {}, {}, {}), InvalidArgument);
+  // Settings outside their domain are named (BackendSettings::validate).
+  const auto message = [](BackendSettings s) {
+    try {
+      make_graph(s);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  BackendSettings s;
+  s.edge_floor_m = -0.01;
+  EXPECT_NE(message(s).find("edge_floor_m"), std::string::npos) << message(s);
+  s = BackendSettings{};
+  s.optimize_every = 0;
+  EXPECT_NE(message(s).find("optimize_every"), std::string::npos) << message(s);
+  s = BackendSettings{};
+  s.verify.min_overlap = 1.5;
+  EXPECT_NE(message(s).find("verify.min_overlap"), std::string::npos) << message(s);
+  s = BackendSettings{};
+  s.proximity_m = std::nan("");
+  EXPECT_NE(message(s).find("proximity_m"), std::string::npos) << message(s);
+  EXPECT_EQ(message(BackendSettings{}), "no error");
 }
 
 }  // namespace

@@ -3,8 +3,12 @@
 // The mapping back-end's settings (KeyframeGraph, AppearanceIndex): PipelineConfig holds them.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
+
+#include <ifs/core/error.hpp>
 
 namespace ifs {
 
@@ -106,6 +110,40 @@ struct BackendSettings {
   double edge_floor_m = 0.008;
   double edge_floor_deg = 0.25;
   AppearanceSettings appearance;
+
+  /// Throws InvalidArgument naming the first field outside its domain: counts that must be at
+  /// least 1 (loop_every, optimize_every, verify.min_inliers), shares outside [0, 1]
+  /// (verify.min_spread, verify.min_overlap), and distances, angles, scores, floors and
+  /// informations that are negative or not finite (verify.max_sigma_m must be > 0). The
+  /// appearance index checks its own settings.
+  void validate() const {
+    const auto bad = [](const std::string& what) { throw InvalidArgument("BackendSettings: " + what); };
+    const auto non_negative = [&](double v, const char* name) {
+      if (!(v >= 0.0) || !std::isfinite(v)) bad(std::string(name) + " must be >= 0 and finite");
+    };
+    if (loop_every < 1) bad("loop_every must be >= 1");
+    if (optimize_every < 1) bad("optimize_every must be >= 1");
+    if (verify.min_inliers < 1) bad("verify.min_inliers must be >= 1");
+    if (!(verify.max_sigma_m > 0.0)) bad("verify.max_sigma_m must be > 0");
+    if (!(verify.min_spread >= 0.0 && verify.min_spread <= 1.0)) bad("verify.min_spread must be in [0, 1]");
+    if (!(verify.min_overlap >= 0.0 && verify.min_overlap <= 1.0)) bad("verify.min_overlap must be in [0, 1]");
+    non_negative(verify.max_refine_m, "verify.max_refine_m");
+    non_negative(verify.max_refine_deg, "verify.max_refine_deg");
+    non_negative(verify.drift_floor_m, "verify.drift_floor_m");
+    non_negative(verify.max_drift_fraction, "verify.max_drift_fraction");
+    non_negative(verify.drift_floor_deg, "verify.drift_floor_deg");
+    non_negative(verify.max_drift_deg_per_m, "verify.max_drift_deg_per_m");
+    non_negative(verify.consistency_m, "verify.consistency_m");
+    non_negative(verify.consistency_deg, "verify.consistency_deg");
+    non_negative(local_max_m, "local_max_m");
+    non_negative(local_max_deg, "local_max_deg");
+    non_negative(min_appearance_score, "min_appearance_score");
+    non_negative(proximity_m, "proximity_m");
+    non_negative(proximity_deg, "proximity_deg");
+    non_negative(min_information, "min_information");
+    non_negative(edge_floor_m, "edge_floor_m");
+    non_negative(edge_floor_deg, "edge_floor_deg");
+  }
 };
 
 }  // namespace ifs

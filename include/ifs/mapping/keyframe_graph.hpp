@@ -75,7 +75,8 @@ class KeyframeGraph {
   using Parallel = std::function<bool(std::size_t n, const std::function<void(std::size_t)>& body)>;
 
   KeyframeGraph(BackendSettings s, RegisterFeatures reg, RegisterDense dense, Optimize opt)
-      : s_(std::move(s)), reg_(std::move(reg)), dense_(std::move(dense)), opt_(std::move(opt)), index_(s_.appearance) {
+      : s_((s.validate(), std::move(s))), reg_(std::move(reg)), dense_(std::move(dense)), opt_(std::move(opt)),
+        index_(s_.appearance) {
     if (!reg_) throw InvalidArgument("KeyframeGraph: a feature registration is needed");
   }
 
