@@ -120,7 +120,7 @@ class KeyframeGraph {
         up.joined = true;
         changed = true;
       }
-    } else if (s_.loops && ++since_loop_check_ >= std::max<std::size_t>(1, s_.loop_every)) {
+    } else if (s_.loops && ++since_loop_check_ >= s_.loop_every) {
       since_loop_check_ = 0;
       const std::size_t accepted = detect_loops(id);
       up.loops_accepted = accepted;
@@ -129,7 +129,7 @@ class KeyframeGraph {
     index_.add(id, kf_[id].features->descriptors);
     waiting_ = waiting_ || changed;
     ++since_optimize_;
-    if (waiting_ && s_.optimize && opt_ && (up.joined || since_optimize_ >= std::max<std::size_t>(1, s_.optimize_every))) {
+    if (waiting_ && s_.optimize && opt_ && (up.joined || since_optimize_ >= s_.optimize_every)) {
       up.edges_removed = optimize();
       up.optimized = true;
     }
@@ -208,7 +208,7 @@ class KeyframeGraph {
     Eigen::SelfAdjointEigenSolver<Information6> es(I);
     const Eigen::Matrix<double, 6, 1> ev = es.eigenvalues().cwiseMax(s_.min_information);
     const Information6 A = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-    const double fr = std::max(0.0, s_.edge_floor_deg) * EIGEN_PI / 180.0, ft = std::max(0.0, s_.edge_floor_m);
+    const double fr = s_.edge_floor_deg * EIGEN_PI / 180.0, ft = s_.edge_floor_m;  // (>= 0: validate())
     if (!(fr > 0.0) && !(ft > 0.0)) return A;
     // The floor F is a covariance added to the registration's (rotation first):
     // (A^-1 + F)^-1 = A (1 + F A)^-1, the transpose of (1 + A F)^-1 A. No inverse of A is taken,

@@ -211,7 +211,7 @@ class TsdfVolume {
 
     const std::size_t threads = std::min<std::size_t>(resolve_threads(s_.threads), 16);
     // 1. Allocation along the truncation band of every allocation_stride-th pixel.
-    const std::vector<BlockKey> touched = touched_blocks(K, T_world_camera, threads);
+    const std::vector<std::pair<BlockKey, Block*>> touched = touched_blocks(K, T_world_camera, threads);
 
     // 2. Projective update of every voxel of the touched blocks. The camera-frame position of
     // voxel (i, j, k) of a block is its origin's plus i, j, k steps along the voxel axes.
@@ -221,9 +221,6 @@ class TsdfVolume {
     const double trunc = s_.truncation_m, inv_trunc = 1.0 / trunc;
     // Blocks are allocated first (the hash changes), then updated in parallel: each voxel by
     // one thread, in the same order, so the result does not depend on the thread count.
-    std::vector<Block*> targets;
-    targets.reserve(touched.size());
-    for (const BlockKey& key : touched) targets.push_back(&blocks_[key]);
     // In single precision: a voxel's camera-frame position, pixel and depth need no more (at
     // 10 m a float resolves 1 micrometre, a pixel 1/1000 of itself).
     const Eigen::Matrix3f stepf = step.cast<float>();
@@ -231,8 +228,8 @@ class TsdfVolume {
     const float fx = float(K.fx), fy = float(K.fy), cx = float(K.cx), cy = float(K.cy);
     const float umax = float(W - 1), vmax = float(H - 1);
     auto update = [&](std::size_t b) {
-      const BlockKey& key = touched[b];
-      Block& block = *targets[b];
+      const BlockKey& key = touched[b].first;
+      Block& block = *touched[b].second;
       const Eigen::Vector3f origin =
           (R_cw * (Eigen::Vector3d(double(key.x), double(key.y), double(key.z)) * (n_ * s_.voxel_m)) + t_cw).cast<float>();
       for (int k = 0; k < n_; ++k)
@@ -259,8 +256,8 @@ class TsdfVolume {
           }
         }
     };
-    in_parallel(targets.size() < 64 ? 1 : threads, [&](std::size_t t, std::size_t n) {
-      for (std::size_t b = t; b < targets.size(); b += n) update(b);
+    in_parallel(touched.size() < 64 ? 1 : threads, [&](std::size_t t, std::size_t n) {
+      for (std::size_t b = t; b < touched.size(); b += n) update(b);
     });
   }
 
@@ -329,22 +326,25 @@ class TsdfVolume {
     for (auto& th : pool) th.join();
   }
 
-  /// The keys of the blocks crossed by the truncation band of the sampled pixels, allocated, in
-  /// key order. The rows of samples are split among `threads`.
-  std::vector<BlockKey> touched_blocks(const PinholeIntrinsics& K, const Pose& T_world_camera, std::size_t threads) {
+  /// The blocks crossed by the truncation band of the sampled pixels, allocated, with their keys
+  /// in key order. The rows of samples are split among `threads`.
+  std::vector<std::pair<BlockKey, Block*>> touched_blocks(const PinholeIntrinsics& K, const Pose& T_world_camera, std::size_t threads) {
     const int stride = s_.allocation_stride;
     const int rows = (K.height + stride - 1) / stride;
     std::vector<std::vector<BlockKey>> found(std::max<std::size_t>(1, std::min<std::size_t>(threads, std::size_t(rows))));
     in_parallel(found.size(), [&](std::size_t t, std::size_t n) {
       touched_rows(K, T_world_camera, int(t), int(n), found[t]);
     });
-    std::vector<BlockKey> out = std::move(found[0]);
-    for (std::size_t t = 1; t < found.size(); ++t) out.insert(out.end(), found[t].begin(), found[t].end());
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    for (const BlockKey& key : out) {
-      Block& b = blocks_[key];
+    std::vector<BlockKey> keys = std::move(found[0]);
+    for (std::size_t t = 1; t < found.size(); ++t) keys.insert(keys.end(), found[t].begin(), found[t].end());
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    std::vector<std::pair<BlockKey, Block*>> out;
+    out.reserve(keys.size());
+    for (const BlockKey& key : keys) {
+      Block& b = blocks_[key];  // (the map's nodes stay put as it grows)
       if (b.empty()) b.resize(std::size_t(n_) * n_ * n_);
+      out.emplace_back(key, &b);
     }
     return out;
   }
